@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(warpreel VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(WARPREEL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WARPREEL_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
+  libavcodec libavformat libavutil libswscale libavfilter)
+find_package(glm REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Catch2 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+if(WARPREEL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The scenes of animations/ are compiled in, so built-in scenes work from any folder.
+file(GLOB WARPREEL_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/animations/*.toml)
+set(WARPREEL_BUILTIN_CPP ${CMAKE_BINARY_DIR}/generated/builtin_scenes.cpp)
+add_custom_command(
+  OUTPUT ${WARPREEL_BUILTIN_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${WARPREEL_BUILTIN_CPP} -DSCENES="${WARPREEL_SCENES}"
+          -P ${CMAKE_SOURCE_DIR}/src/scene/embed_scenes.cmake
+  DEPENDS ${WARPREEL_SCENES} ${CMAKE_SOURCE_DIR}/src/scene/embed_scenes.cmake
+  COMMENT "Embedding the scenes of animations/")
+
+file(GLOB_RECURSE WARPREEL_ENGINE_SOURCES CONFIGURE_DEPENDS
+  src/math/*.cpp src/warps/*.cpp src/stats/*.cpp src/scene/*.cpp src/anim/*.cpp
+  src/render/*.cpp src/encode/*.cpp)
+add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN_CPP})
+target_include_directories(warpreel_engine PUBLIC src)
+target_link_libraries(warpreel_engine
+  PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads
+  PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG PkgConfig::LIBAV)
+
+file(GLOB WARPREEL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+list(FILTER WARPREEL_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(warpreel_app STATIC ${WARPREEL_APP_SOURCES})
+target_link_libraries(warpreel_app PUBLIC warpreel_engine CLI11::CLI11)
+add_executable(warpreel src/app/main.cpp)
+target_link_libraries(warpreel PRIVATE warpreel_app)
+
+enable_testing()
+include(CTest)
+include(Catch)
+file(GLOB WARPREEL_TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
+add_executable(warpreel_tests tests/main.cpp ${WARPREEL_TEST_SOURCES})
+target_link_libraries(warpreel_tests PRIVATE warpreel_app Catch2::Catch2
+  PkgConfig::LIBAV PkgConfig::CAIRO)
+target_compile_definitions(warpreel_tests PRIVATE
+  WARPREEL_BINARY="$<TARGET_FILE:warpreel>"
+  WARPREEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(warpreel_tests warpreel)
+catch_discover_tests(warpreel_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES TIMEOUT 240)

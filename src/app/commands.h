@@ -1,0 +1,16 @@
+#pragma once
+// Each subcommand adds itself to the parser; when it is chosen, its callback sets `run`.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace warpreel {
+
+using CommandRun = std::function<int()>;
+
+void AddRenderCommand(CLI::App& root, CommandRun& run);
+void AddStageCommand(CLI::App& root, CommandRun& run);
+void AddCheckCommand(CLI::App& root, CommandRun& run);
+void AddListCommand(CLI::App& root, CommandRun& run);
+
+}  // namespace warpreel

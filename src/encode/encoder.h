@@ -1,0 +1,80 @@
+#pragma once
+// Video output: frames in Cairo's ARGB32 layout go in, in order; a file comes out.
+// libav stays behind this header. Conversion (swscale) runs on the render workers, each with its
+// own FrameConverter; write() is called from one thread, in frame order.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace warpreel {
+
+enum class VideoFormat { Mp4, Webm, Gif, Y4m };
+
+/// The format an output path asks for by its extension ("-" is y4m on stdout), or nullopt.
+std::optional<VideoFormat> VideoFormatFromPath(std::string_view path);
+std::string_view VideoFormatName(VideoFormat f);
+
+struct EncodeSettings {
+  int width = 854, height = 480;  ///< even for yuv420p
+  int fps = 15;
+  int crf = -1;                   ///< -1: the format's default (23 for H.264, 32 for VP9)
+  std::string preset = "medium";  ///< x264 preset; for VP9 mapped to cpu-used
+  bool yuv444 = false;            ///< VP9 only: keep full-resolution chroma
+  std::string gif_dither = "sierra2_4a";  ///< paletteuse dither: none, bayer, floyd_steinberg, sierra2, sierra2_4a
+};
+
+/// A frame as Cairo draws it: CAIRO_FORMAT_ARGB32 (premultiplied, native-endian 0xAARRGGBB), opaque.
+struct FrameView {
+  const std::uint8_t* data = nullptr;
+  int stride = 0;
+  int width = 0, height = 0;
+};
+
+/// A frame converted for the encoder (YUV planes, or RGB for the GIF palette). Opaque.
+class PreparedFrame {
+ public:
+  struct Impl;
+  PreparedFrame();
+  explicit PreparedFrame(std::unique_ptr<Impl> impl);
+  PreparedFrame(PreparedFrame&&) noexcept;
+  PreparedFrame& operator=(PreparedFrame&&) noexcept;
+  ~PreparedFrame();
+  Impl* impl() const { return impl_.get(); }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Converts frames on a worker thread; one per worker, not shared.
+class FrameConverter {
+ public:
+  virtual ~FrameConverter() = default;
+  virtual PreparedFrame convert(const FrameView& frame) = 0;
+};
+
+class VideoEncoder {
+ public:
+  /// Opens path for writing in the given format; throws EncodeError with libav's message.
+  static std::unique_ptr<VideoEncoder> Open(const std::string& path, VideoFormat format,
+                                            const EncodeSettings& settings);
+  virtual ~VideoEncoder() = default;
+  /// How many times the frames must be fed: 2 for GIF (the first pass builds the palette from
+  /// our own RGB frames, the second encodes with it), 1 otherwise.
+  virtual int passes() const { return 1; }
+  /// A converter for the given pass (0-based); safe to call from any thread.
+  virtual std::unique_ptr<FrameConverter> make_converter(int pass) const = 0;
+  /// Feeds the next frame of the pass, in order.
+  virtual void write(PreparedFrame frame, int pass) = 0;
+  /// Ends a pass; after the last pass flushes the encoder and writes the trailer.
+  virtual void end_pass(int pass) = 0;
+};
+
+struct EncodeError : std::exception {
+  explicit EncodeError(std::string m) : message(std::move(m)) {}
+  const char* what() const noexcept override { return message.c_str(); }
+  std::string message;
+};
+
+}  // namespace warpreel

@@ -1,0 +1,70 @@
+#pragma once
+// A backend-independent list of what a frame shows, in pixel coordinates (origin top left).
+// The Cairo raster and the SVG writer both consume it, so a video frame and its SVG agree.
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "math/vecmath.h"
+
+namespace warpreel {
+
+/// Straight (not premultiplied) sRGB colour with alpha, each in [0, 1].
+struct Rgba {
+  float r = 0, g = 0, b = 0, a = 1;
+  friend bool operator==(const Rgba&, const Rgba&) = default;
+};
+
+/// One anti-aliased disc.
+struct Dot {
+  Vec2f p;  ///< centre, px
+  float radius = 2;
+  Rgba color;
+};
+
+/// Dots drawn in list order (the composer sorts them back to front).
+struct DotBatch {
+  std::vector<Dot> dots;
+  float outline = 0;          ///< width of a dark rim around each dot, px (0 for none)
+  Rgba outline_color{0, 0, 0, 0.6f};
+};
+
+struct Polyline {
+  std::vector<Vec2f> points;
+  Rgba color;
+  float width = 1;
+  bool closed = false;
+  float dash = 0;  ///< dash length in px, 0 for a solid line
+};
+
+/// An axis-aligned filled rectangle (chart bars, panel backgrounds, histogram cells).
+struct Rect {
+  Vec2f p0, p1;
+  Rgba fill;
+};
+
+enum class TextAnchor { Left, Center, Right };
+
+/// A line of UTF-8 text; p is the anchor point on the baseline.
+struct Text {
+  Vec2f p;
+  std::string utf8;
+  float size = 16;  ///< font size, px
+  Rgba color{1, 1, 1, 1};
+  TextAnchor anchor = TextAnchor::Left;
+  bool bold = false;
+};
+
+using DrawItem = std::variant<DotBatch, Polyline, Rect, Text>;
+
+struct DrawList {
+  int width = 0, height = 0;
+  Rgba background{0.07f, 0.08f, 0.10f, 1};
+  std::vector<DrawItem> items;
+};
+
+/// The font every backend uses, resolved through fontconfig (fonts-dejavu-core).
+inline constexpr const char* kFontFamily = "DejaVu Sans";
+
+}  // namespace warpreel

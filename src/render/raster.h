@@ -1,0 +1,38 @@
+#pragma once
+// Rasterises a DrawList into an ARGB32 image with Cairo (lines, text, rectangles) and a sprite
+// blitter for dots (Cairo's arc+fill per dot is ten times too slow for 10k dots).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/drawlist.h"
+
+namespace warpreel {
+
+/// An image in CAIRO_FORMAT_ARGB32 layout (premultiplied, native-endian 0xAARRGGBB).
+struct Image {
+  int width = 0, height = 0;
+  int stride = 0;  ///< bytes per row
+  std::vector<std::uint8_t> pixels;
+};
+
+/// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.
+class Rasterizer {
+ public:
+  Rasterizer();
+  ~Rasterizer();
+  Rasterizer(const Rasterizer&) = delete;
+  Rasterizer& operator=(const Rasterizer&) = delete;
+  /// Draws list into the rasterizer's image (resized to list.width x list.height) and returns it.
+  const Image& draw(const DrawList& list);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Writes an image as PNG (via Cairo) to path; throws std::runtime_error on failure.
+void WritePng(const Image& image, const std::string& path);
+
+}  // namespace warpreel

@@ -1,0 +1,34 @@
+// Maps warp names to warps. Each family header's warps are listed once here, in table order.
+#include <vector>
+
+#include "warps/adapter.h"
+#include "warps/disk.h"
+#include "warps/hemisphere.h"
+#include "warps/square.h"
+
+namespace warpreel {
+namespace {
+
+template <typename... W>
+std::vector<const Warp*> Instances() {
+  return {new WarpOf<W>()...};  // owned for the life of the program
+}
+
+const std::vector<const Warp*>& Registry() {
+  static const std::vector<const Warp*> kWarps =
+      Instances<Square, Cube, UniformDiskPolar, UniformDiskConcentric, UniformHemisphere,
+                CosineHemisphere, UniformSphere>();
+  return kWarps;
+}
+
+}  // namespace
+
+const Warp* FindWarp(std::string_view name) {
+  for (const Warp* w : Registry())
+    if (w->name() == name) return w;
+  return nullptr;
+}
+
+std::span<const Warp* const> AllWarps() { return Registry(); }
+
+}  // namespace warpreel

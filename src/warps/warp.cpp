@@ -1,0 +1,89 @@
+#include "warps/warp.h"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "warps/adapter.h"
+
+namespace warpreel {
+
+std::string_view DomainName(Domain d) {
+  switch (d) {
+    case Domain::Square: return "square [0,1)^2";
+    case Domain::Cube: return "cube [0,1)^3";
+    case Domain::Disk: return "unit disk";
+    case Domain::Hemisphere: return "hemisphere";
+    case Domain::Sphere: return "sphere";
+    case Domain::Strip: return "strip [0,1) x [0,inf)";
+    case Domain::Plane: return "R^2";
+    case Domain::Space: return "R^3";
+    case Domain::Triangle: return "triangle p q r";
+  }
+  return "?";
+}
+
+Measure DomainMeasure(Domain d) {
+  switch (d) {
+    case Domain::Hemisphere:
+    case Domain::Sphere: return Measure::SolidAngle;
+    case Domain::Cube:
+    case Domain::Space: return Measure::Volume;
+    default: return Measure::Area;
+  }
+}
+
+int DomainDimension(Domain d) {
+  switch (d) {
+    case Domain::Cube:
+    case Domain::Hemisphere:
+    case Domain::Sphere:
+    case Domain::Space:
+    case Domain::Triangle: return 3;
+    default: return 2;
+  }
+}
+
+double* WarpParams::Scalar(std::string_view name) {
+  return const_cast<double*>(std::as_const(*this).Scalar(name));
+}
+const double* WarpParams::Scalar(std::string_view name) const {
+  if (name == "rate") return &rate;
+  if (name == "alpha_x") return &alpha_x;
+  if (name == "alpha_y") return &alpha_y;
+  if (name == "g") return &g;
+  if (name == "kappa") return &kappa;
+  return nullptr;
+}
+Vec3* WarpParams::Vector(std::string_view name) {
+  return const_cast<Vec3*>(std::as_const(*this).Vector(name));
+}
+const Vec3* WarpParams::Vector(std::string_view name) const {
+  if (name == "p") return &p;
+  if (name == "q") return &q;
+  if (name == "r") return &r;
+  if (name == "wi") return &wi;
+  return nullptr;
+}
+
+std::string ValidateParamRanges(std::span<const ParamSpec> specs, const WarpParams& params) {
+  for (const ParamSpec& spec : specs) {
+    if (spec.vector) {
+      const Vec3* v = params.Vector(spec.name);
+      if (!v) return fmt::format("unknown vector parameter \"{}\"", spec.name);
+      if (!std::isfinite(v->x) || !std::isfinite(v->y) || !std::isfinite(v->z))
+        return fmt::format("{} must be finite", spec.name);
+      continue;
+    }
+    const double* x = params.Scalar(spec.name);
+    if (!x) return fmt::format("unknown parameter \"{}\"", spec.name);
+    if (!std::isfinite(*x)) return fmt::format("{} must be a finite number, not {}", spec.name, *x);
+    bool below = spec.min_open ? *x <= spec.min : *x < spec.min;
+    bool above = spec.max_open ? *x >= spec.max : *x > spec.max;
+    if (below || above)
+      return fmt::format("{} = {} is outside {}{}, {}{}", spec.name, *x, spec.min_open ? '(' : '[',
+                         spec.min, spec.max, spec.max_open ? ')' : ']');
+  }
+  return {};
+}
+
+}  // namespace warpreel
