@@ -1,6 +1,7 @@
 #include "warps/warp.h"
 
 #include <cmath>
+#include <utility>
 #include <fmt/format.h>
 
 #include "warps/adapter.h"

@@ -1,0 +1,38 @@
+#pragma once
+// Options shared by the subcommands that draw a scene: the scene, --set, --count, --seed, and the
+// quality presets (as Manim's) with --size/--fps overrides.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "scene/scene.h"
+
+namespace warpreel {
+
+struct SceneOptions {
+  std::string scene = "cosine_hemisphere";
+  std::vector<std::string> sets;
+  long count = 0;  ///< 0: the scene's own
+  long seed = -1;  ///< -1: the scene's own
+};
+
+struct FrameOptions {
+  std::string quality = "final";
+  std::string size;  ///< WxH
+  int fps = 0;
+};
+
+void AddSceneOptions(CLI::App& cmd, SceneOptions& options, bool scene_required);
+void AddFrameOptions(CLI::App& cmd, FrameOptions& options, const std::string& default_quality);
+
+/// Loads the scene with --count/--seed turned into --set overrides.
+Scene LoadSceneFromOptions(const SceneOptions& options);
+
+struct FrameSize {
+  int width, height, fps;
+};
+/// The preset's size and fps with --size/--fps applied; throws UserError on bad values.
+FrameSize ResolveFrameSize(const FrameOptions& options);
+
+}  // namespace warpreel

@@ -1,0 +1,139 @@
+// warpreel render: a scene to MP4, WebM, GIF, y4m, and per-frame PNG or SVG.
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "anim/timeline.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "app/output.h"
+#include "app/pipeline.h"
+#include "app/progress.h"
+#include "math/error.h"
+
+namespace warpreel {
+namespace {
+
+struct RenderOptions {
+  SceneOptions scene;
+  FrameOptions frame;
+  std::string output;
+  std::string frames;
+  std::string svg_dir, png_dir;
+  int crf = -1;
+  std::string preset = "medium";
+  std::string dither = "sierra2_4a";
+  bool yuv444 = false;
+  int threads = 0;
+  bool quiet = false;
+  bool allow_huge = false;
+};
+
+// Beyond this many pixels a render takes hours; refused unless --allow-huge.
+constexpr double kHugePixels = 3e11;
+
+void PrepareFolder(const std::string& dir, const char* flag) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UserError(fmt::format("{} {}: cannot create the folder: {}", flag, dir, ec.message()));
+}
+
+int Run(const RenderOptions& o) {
+  Scene scene = LoadSceneFromOptions(o.scene);
+  FrameSize size = ResolveFrameSize(o.frame);
+  int total = FrameCount(SceneDuration(scene), size.fps);
+
+  // Frames A:B, either end optional
+  int first = 0, last = total;
+  if (!o.frames.empty()) {
+    auto colon = o.frames.find(':');
+    if (colon == std::string::npos) throw UserError(fmt::format("--frames {}: expected A:B, e.g. --frames 0:120", o.frames));
+    try {
+      std::string a = o.frames.substr(0, colon), b = o.frames.substr(colon + 1);
+      std::size_t used = 0;
+      if (!a.empty() && (first = std::stoi(a, &used), used != a.size())) throw std::invalid_argument(a);
+      if (!b.empty() && (last = std::stoi(b, &used), used != b.size())) throw std::invalid_argument(b);
+    } catch (const std::exception&) {
+      throw UserError(fmt::format("--frames {}: A and B must be frame numbers", o.frames));
+    }
+    if (first < 0 || last > total || first >= last)
+      throw UserError(fmt::format("--frames {}: the scene has frames 0:{} at {} fps", o.frames, total, size.fps));
+  }
+
+  bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
+  std::string output = o.output.empty() ? scene.name + ".mp4" : o.output;
+  std::optional<VideoFormat> format;
+  if (!frames_only) {
+    format = VideoFormatFromPath(output);
+    if (!format)
+      throw UserError(fmt::format("-o {}: unknown video format; use .mp4, .webm, .gif or .y4m (or - for y4m on stdout)", output));
+    if (*format != VideoFormat::Gif && (size.width % 2 || size.height % 2))
+      throw UserError(fmt::format("--size {}x{}: {} needs an even width and height (yuv420p)", size.width, size.height,
+                                  VideoFormatName(*format)));
+  }
+  double pixels = static_cast<double>(last - first) * size.width * size.height;
+  if (pixels > kHugePixels && !o.allow_huge)
+    throw UserError(fmt::format("{} frames of {}x{} is {:.0f} gigapixels, hours of rendering; pass --allow-huge to insist",
+                                last - first, size.width, size.height, pixels / 1e9));
+  if (!o.svg_dir.empty()) PrepareFolder(o.svg_dir, "--svg-frames");
+  if (!o.png_dir.empty()) PrepareFolder(o.png_dir, "--png-frames");
+
+  InstallInterruptHandlers();
+  bool to_stdout = output == "-";
+  std::unique_ptr<TempOutput> temp;
+  if (format && !to_stdout) temp = std::make_unique<TempOutput>(output);
+
+  RenderJob job;
+  job.scene = &scene;
+  job.width = size.width, job.height = size.height, job.fps = size.fps;
+  job.first = first, job.last = last;
+  unsigned hw = std::thread::hardware_concurrency();
+  job.threads = o.threads > 0 ? o.threads : static_cast<int>(hw ? std::min(hw, 8u) : 2u);
+  job.format = format;
+  job.video_path = to_stdout ? "-" : temp ? temp->temp_path() : "";
+  job.encode.crf = o.crf;
+  job.encode.preset = o.preset;
+  job.encode.yuv444 = o.yuv444;
+  job.encode.gif_dither = o.dither;
+  job.png_dir = o.png_dir, job.svg_dir = o.svg_dir;
+  job.progress = ProgressWanted(o.quiet);
+  RenderStats stats = RunRender(job);
+  if (temp) temp->Commit();
+
+  std::string what = frames_only ? (o.png_dir.empty() ? o.svg_dir : o.png_dir) + "/" : output;
+  if (frames_only && !o.png_dir.empty() && !o.svg_dir.empty()) what = o.png_dir + "/ and " + o.svg_dir + "/";
+  fmt::print(stderr, "wrote {}: {} frames, {}x{} at {} fps, {:.3g} s (rendered in {:.2f} s)\n", what, stats.frames,
+             size.width, size.height, size.fps, static_cast<double>(stats.frames) / size.fps, stats.seconds);
+  return 0;
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& root, CommandRun& run) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = root.add_subcommand("render", "render a scene to video (MP4, WebM, GIF, y4m) and per-frame PNG/SVG");
+  AddSceneOptions(*cmd, o->scene, false);
+  AddFrameOptions(*cmd, o->frame, "final");
+  cmd->add_option("-o,--output", o->output, "output file: .mp4, .webm, .gif, .y4m, or - for y4m on stdout (default <scene>.mp4)");
+  cmd->add_option("--frames", o->frames, "render frames A..B-1 only (split a long render across machines)")->type_name("A:B");
+  cmd->add_option("--svg-frames", o->svg_dir, "also write every frame as SVG into DIR")->type_name("DIR");
+  cmd->add_option("--png-frames", o->png_dir, "also write every frame as PNG into DIR")->type_name("DIR");
+  cmd->add_option("--crf", o->crf, "quality: lower is better and larger (H.264 default 23, VP9 32)")->check(CLI::Range(0, 63));
+  cmd->add_option("--preset", o->preset, "x264 preset, ultrafast..veryslow (VP9: mapped to cpu-used)")
+      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"}))
+      ->capture_default_str();
+  cmd->add_option("--dither", o->dither, "GIF dithering: none, bayer, floyd_steinberg, sierra2, sierra2_4a")
+      ->check(CLI::IsMember({"none", "bayer", "floyd_steinberg", "sierra2", "sierra2_4a"}))
+      ->capture_default_str();
+  cmd->add_flag("--yuv444", o->yuv444, "WebM only: keep full-resolution chroma");
+  cmd->add_option("--threads", o->threads, "render threads (default: the number of cores); output is identical for any value")
+      ->check(CLI::Range(1, 64));
+  cmd->add_flag("--quiet", o->quiet, "no progress bar (the one-line summary is still printed)");
+  cmd->add_flag("--allow-huge", o->allow_huge, "render even when the estimate says it will take hours");
+  cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
+}
+
+}  // namespace warpreel

@@ -1,0 +1,123 @@
+// warpreel stage: one stage as a still (PNG or SVG) and its points as CSV.
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "app/output.h"
+#include "math/error.h"
+#include "math/names.h"
+#include "render/compose.h"
+#include "render/raster.h"
+#include "render/svg.h"
+
+namespace warpreel {
+namespace {
+
+struct StageOptions {
+  SceneOptions scene;
+  FrameOptions frame;
+  std::string stage;
+  int panel = 1;
+  std::string output;
+  std::string points;
+  bool histogram = false;
+};
+
+int StageIndex(const Panel& panel, const std::string& which) {
+  int n = static_cast<int>(panel.stages.size());
+  char* end = nullptr;
+  long k = std::strtol(which.c_str(), &end, 10);
+  if (!which.empty() && *end == '\0') {
+    if (k < 1 || k > n) throw UserError(fmt::format("--stage {}: the scene has stages 1 to {}", which, n));
+    return static_cast<int>(k - 1);
+  }
+  std::vector<std::string_view> names;
+  for (int i = 0; i < n; ++i) {
+    if (panel.stages[i].warp->name() == which) return i;
+    names.push_back(panel.stages[i].warp->name());
+  }
+  throw UserError(fmt::format("--stage {}: no stage of this scene uses that warp{}", which, DidYouMean(which, names)));
+}
+
+std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::vector<Vec3>& x) {
+  const PointSet& points = cache.points();
+  int d = points.dimension;
+  int coords = DomainDimension(stage.warp->domain());
+  bool single = stage.precision == Precision::Float;
+  std::string csv = "id";
+  for (int k = 1; k <= d; ++k) csv += fmt::format(",u{}", k);
+  csv += coords == 3 ? ",x,y,z\n" : ",x,y\n";
+  csv.reserve(static_cast<std::size_t>(points.size()) * 24 * (d + coords));
+  auto out = std::back_inserter(csv);
+  for (int i = 0; i < points.size(); ++i) {
+    fmt::format_to(out, "{}", i);
+    for (int k = 0; k < d; ++k) fmt::format_to(out, ",{:.17g}", points.point(i)[k]);
+    for (int k = 0; k < coords; ++k) {
+      if (single) fmt::format_to(out, ",{:.9g}", static_cast<float>(x[i][k]));
+      else fmt::format_to(out, ",{:.17g}", x[i][k]);
+    }
+    csv += '\n';
+  }
+  return csv;
+}
+
+int Run(const StageOptions& o) {
+  Scene scene = LoadSceneFromOptions(o.scene);
+  if (o.panel < 1 || o.panel > static_cast<int>(scene.panels.size()))
+    throw UserError(fmt::format("--panel {}: the scene has panels 1 to {}", o.panel, scene.panels.size()));
+  // The still shows the chosen panel alone, filling the frame
+  Scene single = scene;
+  single.panels = {scene.panels[o.panel - 1]};
+  int k = StageIndex(single.panels[0], o.stage);
+  const Stage& stage = single.panels[0].stages[k];
+  FrameSize size = ResolveFrameSize(o.frame);
+  std::string output = o.output.empty() ? fmt::format("{}_stage{}.png", scene.name, k + 1) : o.output;
+  std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".svg") throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
+  if (o.histogram) throw UserError("--histogram is not available yet");
+
+  StageCache cache(single);
+  Composer composer(cache, size.width, size.height);
+  DrawList list = composer.still(0, k);
+  if (ext == ".svg") {
+    WriteFileAtomically(output, ToSvg(list));
+  } else {
+    Rasterizer rasterizer;
+    TempOutput png(output);
+    WritePng(rasterizer.draw(list), png.temp_path());
+    png.Commit();
+  }
+  std::string also;
+  if (!o.points.empty()) {
+    // The CSV holds the stage's samples at its final parameters, in the warp's own domain
+    const std::vector<Vec3>& x = cache.samples(0, k);
+    std::vector<Vec3> live;
+    if (!stage.tracks.empty()) {
+      double span = (k == 0 ? 0.0 : stage.transition) + stage.hold;
+      live = SampleStage(stage, ParamsAt(stage, span), cache.points());
+    }
+    WriteFileAtomically(o.points, PointsCsv(cache, stage, live.empty() ? x : live));
+    also = fmt::format(" and {} ({} points)", o.points, cache.points().size());
+  }
+  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), size.width, size.height, also);
+  return 0;
+}
+
+}  // namespace
+
+void AddStageCommand(CLI::App& root, CommandRun& run) {
+  auto o = std::make_shared<StageOptions>();
+  CLI::App* cmd = root.add_subcommand("stage", "draw one stage of a scene as a still (PNG or SVG) and write its points");
+  AddSceneOptions(*cmd, o->scene, true);
+  AddFrameOptions(*cmd, o->frame, "final");
+  cmd->add_option("--stage", o->stage, "stage number (from 1) or the name of its warp")->required();
+  cmd->add_option("--panel", o->panel, "panel number (from 1) for scenes with panels")->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "the still: .png or .svg (default <scene>_stage<K>.png)");
+  cmd->add_option("--points", o->points, "write the stage's points as CSV: id,u1,u2[,u3,u4],x,y[,z]")->type_name("OUT.csv");
+  cmd->add_flag("--histogram", o->histogram, "draw the sample histogram beside the integrated pdf");
+  cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
+}
+
+}  // namespace warpreel

@@ -1,0 +1,23 @@
+#pragma once
+// An orthographic camera looking at the world's unit box from an elevation and azimuth.
+// Planar stages are seen from straight above (x right, y up); 3D stages from a low elevation
+// with a slow orbit; between them the camera eases along with the points.
+#include "math/vecmath.h"
+
+namespace warpreel {
+
+struct Camera {
+  double elevation_deg = 90, azimuth_deg = -90;
+  Vec3 target{0, 0, 0};  ///< world point at the centre of the panel
+  double pixels_per_unit = 100;
+  Vec2 centre{0, 0};  ///< panel centre, px
+
+  /// Screen position (px, y down) of a world point.
+  Vec2 Project(const Vec3& p) const;
+  /// Distance towards the eye: larger is nearer, for sorting back to front.
+  double Depth(const Vec3& p) const;
+  /// The unit vector from the target towards the eye.
+  Vec3 ViewDirection() const;
+};
+
+}  // namespace warpreel

@@ -1,0 +1,196 @@
+#include "render/compose.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "render/colormap.h"
+#include "render/outlines.h"
+
+namespace warpreel {
+namespace {
+
+constexpr double kOrbitStep = 1.0 / 240;  // fine enough that the orbit is smooth at any fps
+constexpr Rgba kText{0.93f, 0.94f, 0.96f, 1.0f};
+
+double Lerp(double a, double b, double s) { return a + (b - a) * s; }
+
+// The parameters stage k shows at local time t; stage a of a move shows its final values.
+WarpParams StageParams(const Stage& stage, double t) { return stage.tracks.empty() ? stage.params : ParamsAt(stage, t); }
+
+double StageSpan(const Panel& panel, int k) { return (k == 0 ? 0.0 : panel.stages[k].transition) + panel.stages[k].hold; }
+
+}  // namespace
+
+Camera Blend(const Camera& a, const Camera& b, double s) {
+  Camera c = b;
+  c.elevation_deg = Lerp(a.elevation_deg, b.elevation_deg, s);
+  c.azimuth_deg = Lerp(a.azimuth_deg, b.azimuth_deg, s);
+  c.target = a.target + (b.target - a.target) * s;
+  c.pixels_per_unit = Lerp(a.pixels_per_unit, b.pixels_per_unit, s);
+  return c;
+}
+
+Composer::Composer(const StageCache& cache, int width, int height)
+    : cache_(&cache), width_(width), height_(height), duration_(SceneDuration(cache.scene())) {
+  const Scene& scene = cache.scene();
+  for (const Panel& panel : scene.panels) {
+    PanelView view{Timeline(panel), {0.0}};
+    // The orbit advances only while 3D stages are on screen, so planar stages stay square-on
+    int steps = static_cast<int>(std::ceil(duration_ / kOrbitStep)) + 1;
+    double spent = 0;
+    for (int i = 1; i <= steps; ++i) {
+      TimelineState st = view.timeline.at((i - 0.5) * kOrbitStep);
+      double w = Lerp(IsSpatial(panel.stages[st.a].warp->domain()), IsSpatial(panel.stages[st.b].warp->domain()), st.s);
+      spent += w * kOrbitStep;
+      view.orbit_time.push_back(spent);
+    }
+    panels_.push_back(std::move(view));
+  }
+}
+
+double Composer::OrbitTime(int p, double t) const {
+  const auto& table = panels_[p].orbit_time;
+  double x = std::clamp(t / kOrbitStep, 0.0, static_cast<double>(table.size() - 1));
+  auto i = static_cast<std::size_t>(x);
+  if (i + 1 >= table.size()) return table.back();
+  return Lerp(table[i], table[i + 1], x - static_cast<double>(i));
+}
+
+Composer::Layout Composer::PanelLayout(int p) const {
+  const Scene& scene = cache_->scene();
+  int n = static_cast<int>(scene.panels.size());
+  double top = scene.title.empty() ? 0.03 * height_ : 0.10 * height_;
+  if (n > 1) top += 0.06 * height_;
+  double bottom = 0.12 * height_;
+  double w = static_cast<double>(width_) / n;
+  Layout layout;
+  layout.width = w;
+  layout.height = height_ - top - bottom;
+  layout.centre = {w * (p + 0.5), top + layout.height / 2};
+  layout.title_y = top - 0.025 * height_;
+  layout.label_y = height_ - 0.045 * height_;
+  return layout;
+}
+
+Camera Composer::StageCamera(const Stage& stage, const Layout& layout, double orbit_t) const {
+  const View& view = cache_->scene().view;
+  Camera camera;
+  camera.centre = layout.centre;
+  camera.pixels_per_unit = view.scale * std::min(layout.width * 0.92, layout.height) / 2.5;
+  Domain d = stage.warp->domain();
+  if (IsSpatial(d)) {
+    camera.elevation_deg = view.elevation_deg;
+    camera.azimuth_deg = view.azimuth_deg + view.orbit_deg_per_s * orbit_t;
+    // A hemisphere's dome rises above its rim; centre the whole of it
+    if (d == Domain::Hemisphere) camera.target = {0, 0, 0.42};
+    camera.pixels_per_unit *= d == Domain::Hemisphere ? 1.2 : 1.0;
+  }
+  return camera;
+}
+
+void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& list) const {
+  const Scene& scene = cache_->scene();
+  const Panel& panel = scene.panels[p];
+  const Stage& a = panel.stages[state.a];
+  const Stage& b = panel.stages[state.b];
+  WarpParams pa = StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel, state.a));
+  WarpParams pb = StageParams(b, state.local_t);
+  Layout layout = PanelLayout(p);
+  double orbit = OrbitTime(p, t);
+  Camera camera = Blend(StageCamera(a, layout, orbit), StageCamera(b, layout, orbit), state.s);
+  float px = static_cast<float>(height_) / 1080.0f;
+
+  // Guides under the points
+  if (state.a != state.b) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
+  DrawDomainOutline(b, pb, camera, state.a == state.b ? 1.0f : static_cast<float>(state.s), px, list);
+  if (scene.view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
+    DrawWarpedGrid(a, pa, b, pb, state.s, scene.view.grid_resolution, camera, px, list);
+
+  // Points: samples of both stages (keyframed ones sampled now), morphed, projected, sorted
+  const PointSet& points = cache_->points();
+  std::vector<Vec3> live_a, live_b;
+  auto samples = [&](int k, const Stage& stage, const WarpParams& params, std::vector<Vec3>& live) -> const std::vector<Vec3>& {
+    if (stage.tracks.empty()) return cache_->samples(p, k);
+    live = SampleStage(stage, params, points);
+    return live;
+  };
+  const std::vector<Vec3>& xa = samples(state.a, a, pa, live_a);
+  const std::vector<Vec3>& xb = state.a == state.b ? xa : samples(state.b, b, pb, live_b);
+  int n = points.size();
+  std::vector<Vec3> world(n);
+  std::vector<double> depth(n);
+  for (int i = 0; i < n; ++i) {
+    Vec3 wa = EmbedInWorld(a, pa, xa[i]);
+    world[i] = state.a == state.b ? wa : Morph(a.warp->domain(), wa, b.warp->domain(), EmbedInWorld(b, pb, xb[i]), state.s);
+    depth[i] = camera.Depth(world[i]);
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return depth[i] != depth[j] ? depth[i] < depth[j] : i < j; });
+
+  const View& view = scene.view;
+  double base = view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
+  float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
+  const Highlight& hl = scene.highlight;
+  DotBatch dots, emphasised;
+  dots.outline = std::max(0.7f, 0.2f * radius);
+  emphasised.outline = std::max(1.2f, 0.3f * radius);
+  emphasised.outline_color = {1, 1, 1, 0.95f};
+  dots.dots.reserve(n);
+  for (int i : order) {
+    if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z)) continue;
+    const double* u = points.point(i);
+    Dot dot{Vec2f(camera.Project(world[i])), radius, ColorOfUniforms(u[0], u[1])};
+    if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
+      dot.radius *= hl.radius_scale;
+      emphasised.dots.push_back(dot);
+    } else {
+      if (!hl.ids.empty() && hl.dim_others) dot.color.a = 0.35f;
+      dots.dots.push_back(dot);
+    }
+  }
+  list.items.emplace_back(std::move(dots));
+  if (!emphasised.dots.empty()) list.items.emplace_back(std::move(emphasised));
+
+  // Labels: the panel title above, the stage label below, cross-faded during a move
+  if (!panel.title.empty() && scene.panels.size() > 1)
+    list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px, kText, TextAnchor::Center, true});
+  float label_size = (scene.panels.size() > 2 ? 24.0f : 32.0f) * px;
+  auto label = [&](const Stage& stage, float alpha) {
+    Rgba c = kText;
+    c.a = alpha;
+    if (alpha > 0.004f)
+      list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y), stage.label, label_size, c, TextAnchor::Center, false});
+  };
+  if (state.a != state.b) label(a, static_cast<float>(1 - state.s));
+  label(b, state.a == state.b ? 1.0f : static_cast<float>(state.s));
+}
+
+DrawList Composer::frame(double t) const {
+  DrawList list;
+  list.width = width_;
+  list.height = height_;
+  const Scene& scene = cache_->scene();
+  for (std::size_t p = 0; p < scene.panels.size(); ++p)
+    DrawPanel(static_cast<int>(p), panels_[p].timeline.at(t), t, list);
+  if (!scene.title.empty()) {
+    float px = static_cast<float>(height_) / 1080.0f;
+    list.items.emplace_back(Text{Vec2f(width_ / 2.0f, 0.065f * height_), scene.title, 36 * px, kText, TextAnchor::Center, true});
+  }
+  return list;
+}
+
+DrawList Composer::still(int panel, int stage) const {
+  const Timeline& timeline = panels_[panel].timeline;
+  // The last instant of the stage's hold
+  double end = stage + 1 < static_cast<int>(cache_->scene().panels[panel].stages.size()) ? timeline.start(stage + 1) - 1e-9
+                                                                                            : timeline.duration();
+  DrawList list;
+  list.width = width_;
+  list.height = height_;
+  TimelineState state{stage, stage, 0, end - timeline.start(stage)};
+  DrawPanel(panel, state, end, list);
+  return list;
+}
+
+}  // namespace warpreel

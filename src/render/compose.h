@@ -1,0 +1,47 @@
+#pragma once
+// Compose: a scene at time t (or one stage, still) becomes a DrawList. Points are interpolated
+// between stages keeping their identity, projected by the panel's camera and sorted back to front.
+#include <vector>
+
+#include "anim/timeline.h"
+#include "render/camera.h"
+#include "render/drawlist.h"
+#include "render/stage_points.h"
+
+namespace warpreel {
+
+class Composer {
+ public:
+  /// The cache must outlive the composer; frames are composed concurrently from many threads.
+  Composer(const StageCache& cache, int width, int height);
+  double duration() const { return duration_; }
+  /// The frame at t seconds.
+  DrawList frame(double t) const;
+  /// Stage k of panel p on its own, at the end of its hold (keyframes at their last value).
+  DrawList still(int panel, int stage) const;
+
+ private:
+  struct PanelView {
+    Timeline timeline;
+    std::vector<double> orbit_time;  ///< seconds spent in 3D stages, sampled every kOrbitStep
+  };
+  struct Layout {
+    Vec2 centre;
+    double width, height;
+    double title_y, label_y;
+  };
+  Layout PanelLayout(int p) const;
+  Camera StageCamera(const Stage& stage, const Layout& layout, double orbit_t) const;
+  double OrbitTime(int p, double t) const;
+  void DrawPanel(int p, const TimelineState& state, double t, DrawList& list) const;
+
+  const StageCache* cache_;
+  int width_, height_;
+  double duration_;
+  std::vector<PanelView> panels_;
+};
+
+/// Blends two cameras by s (elevation, azimuth, target and zoom alike).
+Camera Blend(const Camera& a, const Camera& b, double s);
+
+}  // namespace warpreel

@@ -1,0 +1,127 @@
+#include "render/outlines.h"
+
+#include "render/stage_points.h"
+
+namespace warpreel {
+namespace {
+
+constexpr Rgba kGuide{0.62f, 0.66f, 0.74f, 1.0f};
+
+Rgba Faded(Rgba c, float alpha) {
+  c.a *= alpha;
+  return c;
+}
+
+void AddPath(const std::vector<Vec3>& world, const Camera& camera, Rgba color, float width, bool closed,
+             DrawList& list, float dash = 0) {
+  Polyline line;
+  line.color = color;
+  line.width = width;
+  line.closed = closed;
+  line.dash = dash;
+  for (const Vec3& p : world) line.points.push_back(Vec2f(camera.Project(p)));
+  list.items.emplace_back(std::move(line));
+}
+
+std::vector<Vec3> Circle(double z, double radius, int n = 128) {
+  std::vector<Vec3> c;
+  for (int i = 0; i < n; ++i) {
+    double phi = 2 * Pi<double> * i / n;
+    c.emplace_back(radius * std::cos(phi), radius * std::sin(phi), z);
+  }
+  return c;
+}
+
+// The silhouette of the unit sphere seen along d: the great circle perpendicular to d, keeping
+// only the part with z >= min_z (the dome of a hemisphere).
+std::vector<std::vector<Vec3>> Limb(const Vec3& d, double min_z) {
+  Vec3 e1 = glm::normalize(std::abs(d.z) < 0.999 ? glm::cross(d, Vec3(0, 0, 1)) : Vec3(1, 0, 0));
+  Vec3 e2 = glm::cross(d, e1);
+  std::vector<std::vector<Vec3>> runs(1);
+  for (int i = 0; i <= 256; ++i) {
+    double t = 2 * Pi<double> * i / 256;
+    Vec3 p = std::cos(t) * e1 + std::sin(t) * e2;
+    if (p.z >= min_z) runs.back().push_back(p);
+    else if (!runs.back().empty()) runs.emplace_back();
+  }
+  return runs;
+}
+
+}  // namespace
+
+void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camera& camera, float alpha, float px,
+                       DrawList& list) {
+  if (alpha <= 0.004f) return;
+  Rgba c = Faded(kGuide, 0.55f * alpha), faint = Faded(kGuide, 0.22f * alpha);
+  float w = 1.6f * px;
+  auto embed = [&](Vec3 x) { return EmbedInWorld(stage, params, x); };
+  switch (stage.warp->domain()) {
+    case Domain::Square:
+      AddPath({{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, camera, c, w, true, list);
+      break;
+    case Domain::Cube: {
+      for (int z : {-1, 1}) AddPath({{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}}, camera, c, w, true, list);
+      for (int x : {-1, 1})
+        for (int y : {-1, 1}) AddPath({{x, y, -1}, {x, y, 1}}, camera, c, w, false, list);
+      break;
+    }
+    case Domain::Disk: AddPath(Circle(0, 1), camera, c, w, true, list); break;
+    case Domain::Hemisphere: {
+      AddPath(Circle(0, 1), camera, c, w, true, list);
+      for (auto& run : Limb(camera.ViewDirection(), 0))
+        if (run.size() > 1) AddPath(run, camera, c, w, false, list);
+      for (double z : {0.5, 0.866}) AddPath(Circle(z, std::sqrt(1 - z * z)), camera, faint, w * 0.7f, true, list, 5 * px);
+      AddPath({{0, 0, 0}, {0, 0, 1.18}}, camera, c, w, false, list);
+      Vec2 tip = camera.Project({0, 0, 1.24});
+      list.items.emplace_back(Text{Vec2f(tip), "n", 22 * px, Faded(kGuide, 0.8f * alpha), TextAnchor::Center, false});
+      break;
+    }
+    case Domain::Sphere: {
+      for (auto& run : Limb(camera.ViewDirection(), -2))
+        if (run.size() > 1) AddPath(run, camera, c, w, false, list);
+      AddPath(Circle(0, 1), camera, faint, w * 0.7f, true, list, 5 * px);
+      AddPath({{0, 0, 0}, {0, 0, 1.25}}, camera, c, w, false, list);
+      break;
+    }
+    case Domain::Strip:
+      AddPath({{-1, 1.05, 0}, {-1, -1, 0}, {1, -1, 0}, {1, 1.05, 0}}, camera, c, w, false, list);
+      break;
+    case Domain::Plane:
+      AddPath({{-1.1, 0, 0}, {1.1, 0, 0}}, camera, c, w, false, list);
+      AddPath({{0, -1.1, 0}, {0, 1.1, 0}}, camera, c, w, false, list);
+      for (double r : {1.0, 2.0}) AddPath(Circle(0, r / 2.5), camera, faint, w * 0.7f, true, list, 5 * px);
+      break;
+    case Domain::Space:
+      for (int axis = 0; axis < 3; ++axis) {
+        Vec3 a(0), b(0);
+        a[axis] = -1.1, b[axis] = 1.1;
+        AddPath({a, b}, camera, c, w, false, list);
+      }
+      break;
+    case Domain::Triangle:
+      AddPath({embed(params.p), embed(params.q), embed(params.r)}, camera, c, w, true, list);
+      break;
+  }
+}
+
+void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const WarpParams& pb, double s,
+                    int resolution, const Camera& camera, float px, DrawList& list) {
+  constexpr int kSteps = 96;
+  constexpr double kEdge = 1e-3;  // keeps unbounded warps finite at u = 0 and 1
+  Rgba color = Faded(kGuide, 0.30f);
+  for (int axis = 0; axis < 2; ++axis)
+    for (int j = 0; j <= resolution; ++j) {
+      std::vector<Vec3> world;
+      for (int i = 0; i <= kSteps; ++i) {
+        double fixed = std::clamp(static_cast<double>(j) / resolution, kEdge, 1 - kEdge);
+        double moving = std::clamp(static_cast<double>(i) / kSteps, kEdge, 1 - kEdge);
+        double u[4] = {axis == 0 ? fixed : moving, axis == 0 ? moving : fixed, 0.5, 0.5};
+        Vec3 wa = EmbedInWorld(a, pa, a.warp->sample(std::span<const double>(u, 4), pa));
+        Vec3 wb = EmbedInWorld(b, pb, b.warp->sample(std::span<const double>(u, 4), pb));
+        world.push_back(Morph(a.warp->domain(), wa, b.warp->domain(), wb, s));
+      }
+      AddPath(world, camera, color, 1.0f * px, false, list);
+    }
+}
+
+}  // namespace warpreel

@@ -1,0 +1,78 @@
+#include "render/stage_points.h"
+
+namespace warpreel {
+
+std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points) {
+  std::vector<Vec3> out(static_cast<std::size_t>(points.size()));
+  const Warp& warp = *stage.warp;
+  if (stage.precision == Precision::Float) {
+    for (int i = 0; i < points.size(); ++i) {
+      const double* u = points.point(i);
+      float uf[4] = {static_cast<float>(u[0]), static_cast<float>(u[1]), static_cast<float>(u[2]),
+                     static_cast<float>(u[3])};
+      // Rounding to float can reach 1.0, outside [0, 1)
+      for (float& x : uf) x = std::min(x, OneMinusEpsilon<float>);
+      out[i] = Vec3(warp.sample(std::span<const float>(uf, 4), params));
+    }
+  } else {
+    for (int i = 0; i < points.size(); ++i) out[i] = warp.sample(std::span<const double>(points.point(i), 4), params);
+  }
+  return out;
+}
+
+bool IsSpatial(Domain d) {
+  return d == Domain::Hemisphere || d == Domain::Sphere || d == Domain::Cube || d == Domain::Space;
+}
+
+Vec3 EmbedInWorld(const Stage& stage, const WarpParams& params, const Vec3& x) {
+  constexpr double kStandardUnits = 2.5;
+  switch (stage.warp->domain()) {
+    case Domain::Square: return {2 * x.x - 1, 2 * x.y - 1, 0};
+    case Domain::Cube: return 2.0 * x - 1.0;
+    case Domain::Strip: return {2 * x.x - 1, 2 * x.y / (2 * kStandardUnits) - 1, 0};
+    case Domain::Plane: return {x.x / kStandardUnits, x.y / kStandardUnits, 0};
+    case Domain::Space: return x / kStandardUnits;
+    case Domain::Triangle: {
+      Vec3 lo = glm::min(params.p, glm::min(params.q, params.r));
+      Vec3 hi = glm::max(params.p, glm::max(params.q, params.r));
+      Vec3 centre = (lo + hi) / 2.0;
+      double half = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 2;
+      return (x - centre) / (half > 0 ? half : 1.0);
+    }
+    default: return x;
+  }
+}
+
+StageCache::StageCache(const Scene& scene) : scene_(&scene) {
+  points_ = scene.pattern == Pattern::Explicit ? ExplicitPoints(scene.explicit_u, scene.dimension)
+                                               : GeneratePoints(scene.pattern, scene.count, scene.dimension, scene.seed);
+  for (const Panel& panel : scene.panels) {
+    entries_.emplace_back();
+    for (std::size_t k = 0; k < panel.stages.size(); ++k) entries_.back().push_back(std::make_unique<Entry>());
+  }
+}
+
+const std::vector<Vec3>& StageCache::samples(int p, int k) const {
+  Entry& e = *entries_[p][k];
+  std::call_once(e.once, [&] {
+    const Stage& stage = scene_->panels[p].stages[k];
+    e.samples = SampleStage(stage, stage.params, points_);
+  });
+  return e.samples;
+}
+
+}  // namespace warpreel
+
+namespace warpreel {
+
+Vec3 Morph(Domain a, const Vec3& wa, Domain b, const Vec3& wb, double s) {
+  Vec3 p = wa + (wb - wa) * s;
+  auto spherical = [](Domain d) { return d == Domain::Hemisphere || d == Domain::Sphere; };
+  if (spherical(a) && spherical(b)) {
+    double len = glm::length(p);
+    if (len > 1e-6) return p / len;
+  }
+  return p;
+}
+
+}  // namespace warpreel

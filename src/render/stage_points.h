@@ -1,0 +1,51 @@
+#pragma once
+// Where every point is at each stage: the stage's warp applied to the point's uniforms, in the
+// warp's own domain, and the embedding of that domain into the drawn world (about [-1, 1]^3).
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "math/pointsets.h"
+#include "scene/scene.h"
+
+namespace warpreel {
+
+/// The samples of one stage with the given parameters, in the warp's domain.
+std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points);
+
+/// Domain coordinates to world coordinates for drawing. Triangles are centred and scaled by their
+/// vertices; unbounded domains are shrunk so about 2.5 standard units fit the unit box.
+Vec3 EmbedInWorld(const Stage& stage, const WarpParams& params, const Vec3& x);
+
+/// True for stages drawn in 3D (hemisphere, sphere, cube, R^3), false for planar ones.
+bool IsSpatial(Domain d);
+
+/// The point set of a scene and each stage's samples, computed once on first use (thread-safe).
+/// Keyframed stages are sampled per frame instead.
+class StageCache {
+ public:
+  explicit StageCache(const Scene& scene);
+  const Scene& scene() const { return *scene_; }
+  const PointSet& points() const { return points_; }
+  /// The samples (domain coordinates) of panel p, stage k with its fixed parameters.
+  const std::vector<Vec3>& samples(int p, int k) const;
+
+ private:
+  struct Entry {
+    std::once_flag once;
+    std::vector<Vec3> samples;
+  };
+  const Scene* scene_;
+  PointSet points_;
+  std::vector<std::vector<std::unique_ptr<Entry>>> entries_;
+};
+
+}  // namespace warpreel
+
+namespace warpreel {
+
+/// A point's world position between stage a (s = 0) and stage b (s = 1): along the sphere
+/// between two spherical stages (so it never cuts through the inside), straight otherwise.
+Vec3 Morph(Domain a, const Vec3& wa, Domain b, const Vec3& wb, double s);
+
+}  // namespace warpreel

@@ -1,0 +1,25 @@
+#pragma once
+// Scene files: TOML in, a validated Scene out, or a UserError naming file:line:col.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace warpreel {
+
+/// Loads SCENE as the command line gives it: a path to a .toml file or a built-in scene's name.
+/// Each of `sets` is KEY=VALUE, applied to the TOML before validation.
+Scene LoadScene(std::string_view path_or_name, const std::vector<std::string>& sets = {});
+
+/// Parses scene text; source names it in messages, name becomes Scene::name.
+Scene ParseScene(std::string_view text, const std::string& source, const std::string& name,
+                 const std::vector<std::string>& sets = {});
+
+/// The names of the built-in scenes.
+std::vector<std::string> BuiltinSceneNames();
+
+/// The largest point count a scene may ask for without --allow-huge.
+inline constexpr long kMaxPointCount = 4'000'000;
+
+}  // namespace warpreel

@@ -1,0 +1,78 @@
+#pragma once
+// A scene as the rest of the program sees it: validated, with every default filled in.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "math/pointsets.h"
+#include "warps/warp.h"
+
+namespace warpreel {
+
+enum class Precision { Double, Float };
+enum class Easing { Linear, Smooth, Cubic };
+
+/// A parameter value at a time; t is seconds from the start of the stage's transition.
+struct Keyframe {
+  double t = 0;
+  double value = 0;
+};
+
+/// A numeric warp parameter changing over time, eased between its keyframes.
+struct ParamTrack {
+  std::string name;
+  std::vector<Keyframe> keys;  ///< sorted by t, at least one
+  Easing easing = Easing::Smooth;
+};
+
+struct Stage {
+  const Warp* warp = nullptr;
+  std::string label;        ///< drawn with the stage; defaults to the warp's name
+  double hold = 1.0;        ///< seconds shown still
+  double transition = 1.5;  ///< seconds of the move into this stage (ignored for the first)
+  WarpParams params;
+  std::vector<ParamTrack> tracks;  ///< keyframed parameters
+  Precision precision = Precision::Double;
+  std::string where;  ///< "file:line:col" of the stage table, for messages
+};
+
+/// One chain of stages drawn in its own part of the frame.
+struct Panel {
+  std::string title;
+  std::vector<Stage> stages;
+};
+
+/// Points drawn emphasised through every stage.
+struct Highlight {
+  std::vector<int> ids;
+  float radius_scale = 1.8f;
+  bool dim_others = true;
+};
+
+struct View {
+  double elevation_deg = 24;       ///< camera elevation for 3D stages
+  double azimuth_deg = -60;        ///< starting azimuth for 3D stages
+  double orbit_deg_per_s = 9;      ///< the slow orbit while a 3D stage is shown
+  double scale = 1.0;              ///< world units zoom
+  bool grid_lines = false;         ///< warped lines of constant u1 and u2
+  int grid_resolution = 8;         ///< lines per axis
+  double dot_radius = 0;           ///< px at 1080p; 0 picks from the point count
+  bool show_axes = true;
+};
+
+struct Scene {
+  std::string name;   ///< file stem or built-in name: default output is <name>.mp4
+  std::string title;
+  std::string source; ///< path or "built-in <name>"
+  Pattern pattern = Pattern::Jittered;
+  int count = 1024;
+  std::uint64_t seed = 1;
+  std::vector<std::array<double, 4>> explicit_u;
+  int dimension = 2;  ///< the largest number of uniforms any warp of the scene reads
+  std::vector<Panel> panels;
+  View view;
+  Highlight highlight;
+};
+
+}  // namespace warpreel

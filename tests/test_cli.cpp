@@ -1,0 +1,85 @@
+// End to end: the commands of the README, run as a user would, and their outputs reopened.
+#include <catch2/catch.hpp>
+
+#include "cli.h"
+#include "encode/probe.h"
+
+using namespace warpreel;
+using namespace warpreel::test;
+
+TEST_CASE("render writes a draft MP4 whose frames and duration are the timeline's", "[cli]") {
+  TempDir dir("render");
+  CommandResult r = RunWarpreel("render cosine_hemisphere --quality draft --size 320x240 --quiet -o teaser.mp4", dir.path);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  // 1 s hold, then 2 + 1.5 and 2 + 2 s: 8.5 s at 15 fps
+  CHECK_THAT(r.output, Catch::StartsWith("wrote teaser.mp4: 128 frames, 320x240 at 15 fps, 8.53 s"));
+  VideoInfo info = ProbeVideo((dir.path / "teaser.mp4").string());
+  CHECK(info.codec == "h264");
+  CHECK(info.pix_fmt == "yuv420p");
+  CHECK(info.width == 320);
+  CHECK(info.height == 240);
+  CHECK(info.frames == 128);
+  CHECK(info.duration_s == Approx(128.0 / 15).epsilon(1e-3));
+  CHECK(std::filesystem::directory_iterator(dir.path) != std::filesystem::directory_iterator());
+  int files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.path)) files += e.is_regular_file();
+  CHECK(files == 1);  // no temporary left behind
+}
+
+TEST_CASE("two renders, with different thread counts, are byte-identical", "[cli]") {
+  TempDir dir("determinism");
+  auto a = RunWarpreel("render --quality draft --size 256x144 --fps 10 --quiet --threads 1 -o a.mp4", dir.path);
+  auto b = RunWarpreel("render --quality draft --size 256x144 --fps 10 --quiet --threads 2 -o b.mp4", dir.path);
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  std::string x = ReadFile(dir.path / "a.mp4"), y = ReadFile(dir.path / "b.mp4");
+  CHECK(x.size() > 1000);
+  CHECK(x == y);
+}
+
+TEST_CASE("a misspelled warp is an error with its line, exit 1 and no output", "[cli]") {
+  TempDir dir("badwarp");
+  WriteFile(dir.path / "scene.toml", "[points]\ncount = 16\n\n[[stage]]\nwarp = \"square\"\n\n[[stage]]\nwarp = \"cosine_hemisphre\"\n");
+  CommandResult r = RunWarpreel("render scene.toml --quality draft -o out.mp4", dir.path);
+  CHECK(r.status == 1);
+  CHECK(r.output == "error: scene.toml:8:8: unknown warp \"cosine_hemisphre\"; did you mean \"cosine_hemisphere\"?\n");
+  CHECK_FALSE(std::filesystem::exists(dir.path / "out.mp4"));
+}
+
+TEST_CASE("bad usage exits 2, --help exits 0 on every subcommand", "[cli]") {
+  CHECK(RunWarpreel("render --quality superb").status == 2);
+  CHECK(RunWarpreel("frobnicate").status == 2);
+  for (const char* sub : {"render", "stage", "check", "list"}) {
+    INFO(sub);
+    CommandResult r = RunWarpreel(std::string(sub) + " --help");
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains("Usage"));
+  }
+}
+
+TEST_CASE("stage writes a still and the points of the cosine stage", "[cli]") {
+  TempDir dir("stage");
+  CommandResult r = RunWarpreel("stage cosine_hemisphere --stage 3 --size 320x240 -o cosine.png --points cosine.csv --count 256", dir.path);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(std::filesystem::file_size(dir.path / "cosine.png") > 1000);
+  std::string csv = ReadFile(dir.path / "cosine.csv");
+  CHECK_THAT(csv, Catch::StartsWith("id,u1,u2,x,y,z\n0,"));
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 257);
+  CommandResult by_name = RunWarpreel("stage cosine_hemisphere --stage cosine_hemisphre -o x.png", dir.path);
+  CHECK(by_name.status == 1);
+  CHECK_THAT(by_name.output, Catch::Contains("did you mean \"cosine_hemisphere\""));
+}
+
+TEST_CASE("an existing file survives a failed render", "[cli]") {
+  TempDir dir("atomic");
+  WriteFile(dir.path / "out.mp4", "precious");
+  WriteFile(dir.path / "scene.toml", "[[stage]]\nwarp = \"square\"\nhold = -1\n");
+  CommandResult r = RunWarpreel("render scene.toml -o out.mp4", dir.path);
+  CHECK(r.status == 1);
+  CHECK(ReadFile(dir.path / "out.mp4") == "precious");
+  CommandResult odd = RunWarpreel("render --size 321x240 -o odd.mp4", dir.path);
+  CHECK(odd.status == 1);
+  CHECK_THAT(odd.output, Catch::Contains("even width and height"));
+}

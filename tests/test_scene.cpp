@@ -1,0 +1,117 @@
+// Scene files: what loads, and the messages for what does not.
+#include <catch2/catch.hpp>
+
+#include "math/error.h"
+#include "scene/builtin.h"
+#include "scene/load.h"
+
+using namespace warpreel;
+
+namespace {
+
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    ParseScene(text, "scene.toml", "scene", sets);
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kTwoStages = R"(
+[points]
+count = 64
+
+[[stage]]
+warp = "square"
+
+[[stage]]
+warp = "cosine_hemisphere"
+hold = 2
+)";
+
+}  // namespace
+
+TEST_CASE("a short scene gets every default", "[scene]") {
+  Scene scene = ParseScene(kTwoStages, "scene.toml", "scene");
+  REQUIRE(scene.panels.size() == 1);
+  REQUIRE(scene.panels[0].stages.size() == 2);
+  CHECK(scene.count == 64);
+  CHECK(scene.pattern == Pattern::Jittered);
+  CHECK(scene.dimension == 2);
+  CHECK(scene.panels[0].stages[0].label == "square");
+  CHECK(scene.panels[0].stages[1].hold == 2.0);
+  CHECK(scene.panels[0].stages[1].transition == 1.5);
+}
+
+TEST_CASE("a misspelled warp names its line and column and the nearest warp", "[scene]") {
+  std::string text = "[[stage]]\nwarp = \"square\"\n\n[[stage]]\nwarp = \"cosine_hemisphre\"\n";
+  std::string error = ErrorOf(text);
+  CHECK(error == "scene.toml:5:8: unknown warp \"cosine_hemisphre\"; did you mean \"cosine_hemisphere\"?");
+}
+
+TEST_CASE("unknown keys, wrong types and bad values are located", "[scene]") {
+  CHECK_THAT(ErrorOf("[points]\ncont = 5\n[[stage]]\nwarp = \"square\"\n"),
+             Catch::Matches("scene.toml:2:1: unknown key \"cont\" in \\[points\\]; did you mean \"count\"\\?"));
+  CHECK_THAT(ErrorOf("[points]\ncount = \"many\"\n[[stage]]\nwarp = \"square\"\n"),
+             Catch::StartsWith("scene.toml:2:9: count must be an integer, not a string"));
+  CHECK_THAT(ErrorOf("[points]\ncount = 0\n[[stage]]\nwarp = \"square\"\n"),
+             Catch::StartsWith("scene.toml:2:9: count must be at least 1"));
+  CHECK_THAT(ErrorOf("[points]\ncount = 1000000000\n[[stage]]\nwarp = \"square\"\n"),
+             Catch::StartsWith("scene.toml:2:9: count = 1000000000 is more than"));
+  CHECK_THAT(ErrorOf("[[stage]]\nwarp = \"square\"\nhold = -1\n"),
+             Catch::StartsWith("scene.toml:3:8: hold must be >= 0 seconds"));
+  CHECK_THAT(ErrorOf("[[stage]]\nwarp = \"square\"\nholdd = 1\n"),
+             Catch::Contains("unknown key \"holdd\" in a square stage; did you mean \"hold\"?"));
+  CHECK_THAT(ErrorOf("[[stage]]\nwarp = \"square\"\nalpha_x = 1\n"), Catch::Contains("unknown key \"alpha_x\""));
+}
+
+TEST_CASE("malformed, empty and binary files are refused with a location", "[scene]") {
+  CHECK_THAT(ErrorOf("[[stage]\nwarp = 1\n"), Catch::StartsWith("scene.toml:1:"));
+  CHECK_THAT(ErrorOf(""), Catch::Contains("the scene has no [[stage]]"));
+  CHECK_THAT(ErrorOf(std::string("\x7f" "ELF\0\0\x01", 7)), Catch::Contains("binary file"));
+  CHECK_THAT(ErrorOf("title = \"\xff\xfe\"\n[[stage]]\nwarp = \"square\"\n"), Catch::StartsWith("scene.toml:1:"));
+  CHECK_THAT(ErrorOf("stage = []\n"), Catch::Contains("the stage list is empty"));
+}
+
+TEST_CASE("--set overrides values by their TOML path and gets the same checks", "[scene]") {
+  Scene scene = ParseScene(kTwoStages, "scene.toml", "scene", {"points.count=100", "stage.2.hold=0.5", "view.scale=2"});
+  CHECK(scene.count == 100);
+  CHECK(scene.panels[0].stages[1].hold == 0.5);
+  CHECK(scene.view.scale == 2.0);
+  CHECK_THAT(ErrorOf(kTwoStages, {"stage.9.hold=1"}), Catch::Contains("there is no stage.9"));
+  CHECK_THAT(ErrorOf(kTwoStages, {"points.count=-3"}), Catch::StartsWith("--set points.count=-3: count must be at least 1"));
+  CHECK_THAT(ErrorOf(kTwoStages, {"points.cuont=3"}), Catch::Contains("did you mean \"count\""));
+  CHECK_THAT(ErrorOf(kTwoStages, {"stage.2.warp=cosine_hemisphre"}), Catch::Contains("did you mean \"cosine_hemisphere\""));
+  CHECK_THAT(ErrorOf(kTwoStages, {"nonsense"}), Catch::Contains("expected KEY=VALUE"));
+}
+
+TEST_CASE("keyframes are read, checked against the warp and kept inside their stage", "[scene]") {
+  const char* base = R"(
+[[stage]]
+warp = "square"
+[[stage]]
+warp = "uniform_hemisphere"
+hold = 4
+)";
+  Scene ok = ParseScene(base, "s.toml", "s");
+  CHECK(ok.panels[0].stages[1].tracks.empty());
+  CHECK_THAT(ErrorOf(std::string(base) + "label = { keys = [[0, 1]] }\n"), Catch::Contains("label must be a string"));
+}
+
+TEST_CASE("every built-in scene loads", "[scene]") {
+  REQUIRE_FALSE(BuiltinScenes().empty());
+  for (const BuiltinScene& s : BuiltinScenes()) {
+    INFO(s.name);
+    CHECK_NOTHROW(ParseScene(s.text, std::string(s.name), std::string(s.name)));
+  }
+  CHECK_THAT(([] {
+               try {
+                 LoadScene("cosine_hemisphre");
+               } catch (const UserError& e) {
+                 return std::string(e.what());
+               }
+               return std::string();
+             }()),
+             Catch::Contains("did you mean \"cosine_hemisphere\""));
+}

@@ -1,0 +1,78 @@
+// The timeline: holds, transitions, easing, keyframes and frame counts.
+#include <catch2/catch.hpp>
+
+#include "anim/timeline.h"
+#include "scene/load.h"
+
+using namespace warpreel;
+
+namespace {
+
+Scene ThreeStages() {
+  return ParseScene(R"(
+[[stage]]
+warp = "square"
+hold = 1
+[[stage]]
+warp = "uniform_hemisphere"
+transition = 2
+hold = 1
+[[stage]]
+warp = "cosine_hemisphere"
+transition = 1
+hold = 0.5
+)",
+                    "t.toml", "t");
+}
+
+}  // namespace
+
+TEST_CASE("a panel lasts its first hold and every later transition and hold", "[anim]") {
+  Scene scene = ThreeStages();
+  Timeline timeline(scene.panels[0]);
+  CHECK(timeline.duration() == Approx(1 + 2 + 1 + 1 + 0.5));
+  CHECK(FrameCount(timeline.duration(), 15) == 83);  // 5.5 s at 15 fps, rounded
+  CHECK(FrameCount(0, 30) == 1);
+}
+
+TEST_CASE("holds show one stage; transitions move a to b with eased s", "[anim]") {
+  Scene scene = ThreeStages();
+  Timeline timeline(scene.panels[0]);
+  TimelineState hold = timeline.at(0.5);
+  CHECK(hold.a == 0);
+  CHECK(hold.b == 0);
+  TimelineState mid = timeline.at(2.0);  // halfway through the 2 s move into stage 2
+  CHECK(mid.a == 0);
+  CHECK(mid.b == 1);
+  CHECK(mid.s == Approx(0.5));
+  TimelineState early = timeline.at(1.2);
+  CHECK(early.s < 0.1);  // eased: slow at the start
+  CHECK(early.s > 0);
+  TimelineState held = timeline.at(3.5);
+  CHECK(held.a == 1);
+  CHECK(held.b == 1);
+  TimelineState end = timeline.at(100);
+  CHECK(end.b == 2);
+  CHECK(end.a == 2);
+}
+
+TEST_CASE("easing is monotone and fixes its ends", "[anim]") {
+  for (Easing e : {Easing::Linear, Easing::Smooth, Easing::Cubic}) {
+    CHECK(Ease(e, 0) == 0);
+    CHECK(Ease(e, 1) == 1);
+    double last = 0;
+    for (int i = 1; i <= 100; ++i) {
+      double v = Ease(e, i / 100.0);
+      CHECK(v >= last);
+      last = v;
+    }
+  }
+}
+
+TEST_CASE("keyframed values hold before the first key and after the last", "[anim]") {
+  ParamTrack track{"alpha_x", {{0, 0.05}, {2, 0.8}, {4, 0.05}}, Easing::Linear};
+  CHECK(TrackValue(track, -1) == 0.05);
+  CHECK(TrackValue(track, 1) == Approx(0.425));
+  CHECK(TrackValue(track, 2) == Approx(0.8));
+  CHECK(TrackValue(track, 9) == 0.05);
+}
