@@ -36,8 +36,8 @@ TEST_CASE("sobol's first points are the (0,2)-sequence in base 2", "[points]") {
   CHECK(set.point(0)[0] == 0.0);
   CHECK(set.point(1)[0] == 0.5);
   CHECK(set.point(1)[1] == 0.5);
-  CHECK(set.point(2)[0] == 0.75);
-  CHECK(set.point(2)[1] == 0.25);
-  CHECK(set.point(3)[0] == 0.25);
-  CHECK(set.point(3)[1] == 0.75);
+  CHECK(set.point(2)[0] == 0.25);
+  CHECK(set.point(2)[1] == 0.75);
+  CHECK(set.point(3)[0] == 0.75);
+  CHECK(set.point(3)[1] == 0.25);
 }

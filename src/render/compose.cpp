@@ -162,8 +162,9 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
     if (alpha > 0.004f)
       list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y), stage.label, label_size, c, TextAnchor::Center, false});
   };
-  if (state.a != state.b) label(a, static_cast<float>(1 - state.s));
-  label(b, state.a == state.b ? 1.0f : static_cast<float>(state.s));
+  // One label at a time: the old fades out over the first half of the move, the new fades in
+  if (state.a != state.b) label(a, static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0)));
+  label(b, state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0)));
 }
 
 DrawList Composer::frame(double t) const {
