@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include <fmt/format.h>
+
 #include "render/colormap.h"
 #include "render/outlines.h"
 
@@ -18,6 +20,44 @@ double Lerp(double a, double b, double s) { return a + (b - a) * s; }
 WarpParams StageParams(const Stage& stage, double t) { return stage.tracks.empty() ? stage.params : ParamsAt(stage, t); }
 
 double StageSpan(const Panel& panel, int k) { return (k == 0 ? 0.0 : panel.stages[k].transition) + panel.stages[k].hold; }
+
+struct Estimate {
+  double mean = 0, variance = 0;
+};
+
+// The Monte Carlo estimate of the stage's integrand from its samples: the mean of f/pdf and the
+// sample variance of one term (the estimator's variance is that over N).
+Estimate EstimateOf(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x) {
+  Estimate e;
+  if (x.empty()) return e;
+  double sum = 0, sum2 = 0;
+  for (const Vec3& w : x) {
+    double pdf = stage.warp->pdf(w, params);
+    double weight = pdf > 0 ? stage.integrand->f(w) / pdf : 0.0;
+    sum += weight;
+    sum2 += weight * weight;
+  }
+  double n = static_cast<double>(x.size());
+  e.mean = sum / n;
+  e.variance = x.size() > 1 ? std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) : 0.0;
+  return e;
+}
+
+// Radius factors sqrt(weight / mean weight), so dot areas are proportional to f/pdf.
+std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x) {
+  std::vector<float> radii;
+  if (!stage.integrand) return radii;
+  std::vector<double> weight(x.size());
+  double sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    double pdf = stage.warp->pdf(x[i], params);
+    weight[i] = pdf > 0 ? stage.integrand->f(x[i]) / pdf : 0.0;
+    sum += weight[i];
+  }
+  double mean = sum > 0 ? sum / static_cast<double>(x.size()) : 1.0;
+  for (double w : weight) radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
+  return radii;
+}
 
 }  // namespace
 
@@ -72,8 +112,7 @@ Composer::Layout Composer::PanelLayout(int p) const {
   return layout;
 }
 
-Camera Composer::StageCamera(const Stage& stage, const Layout& layout, double orbit_t) const {
-  const View& view = cache_->scene().view;
+Camera Composer::StageCamera(const Stage& stage, const View& view, const Layout& layout, double orbit_t) const {
   Camera camera;
   camera.centre = layout.centre;
   camera.pixels_per_unit = view.scale * std::min(layout.width * 0.92, layout.height) / 2.5;
@@ -95,16 +134,17 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   const Stage& b = panel.stages[state.b];
   WarpParams pa = StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel, state.a));
   WarpParams pb = StageParams(b, state.local_t);
+  const View& view = panel.view ? *panel.view : scene.view;
   Layout layout = PanelLayout(p);
   double orbit = OrbitTime(p, t);
-  Camera camera = Blend(StageCamera(a, layout, orbit), StageCamera(b, layout, orbit), state.s);
+  Camera camera = Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
   float px = static_cast<float>(height_) / 1080.0f;
 
   // Guides under the points
   if (state.a != state.b) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
   DrawDomainOutline(b, pb, camera, state.a == state.b ? 1.0f : static_cast<float>(state.s), px, list);
-  if (scene.view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
-    DrawWarpedGrid(a, pa, b, pb, state.s, scene.view.grid_resolution, camera, px, list);
+  if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
+    DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list);
 
   // Points: samples of both stages (keyframed ones sampled now), morphed, projected, sorted
   const PointSet& points = cache_->points();
@@ -128,9 +168,10 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int i, int j) { return depth[i] != depth[j] ? depth[i] < depth[j] : i < j; });
 
-  const View& view = scene.view;
   double base = view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
+  // With an integrand, a dot's area is its Monte Carlo weight f/pdf relative to the mean
+  std::vector<float> size_a = WeightRadii(a, pa, xa), size_b = state.a == state.b ? size_a : WeightRadii(b, pb, xb);
   const Highlight& hl = scene.highlight;
   DotBatch dots, emphasised;
   dots.outline = std::max(0.7f, 0.2f * radius);
@@ -140,7 +181,8 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   for (int i : order) {
     if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z)) continue;
     const double* u = points.point(i);
-    Dot dot{Vec2f(camera.Project(world[i])), radius, ColorOfUniforms(u[0], u[1])};
+    float scale = static_cast<float>(Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
+    Dot dot{Vec2f(camera.Project(world[i])), radius * scale, ColorOfUniforms(u[0], u[1])};
     if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
       dot.radius *= hl.radius_scale;
       emphasised.dots.push_back(dot);
@@ -163,8 +205,23 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
       list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y), stage.label, label_size, c, TextAnchor::Center, false});
   };
   // One label at a time: the old fades out over the first half of the move, the new fades in
-  if (state.a != state.b) label(a, static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0)));
-  label(b, state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0)));
+  auto estimate = [&](const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x, float alpha) {
+    if (!stage.integrand || alpha <= 0.004f) return;
+    Estimate e = EstimateOf(stage, params, x);
+    Rgba c{0.80f, 0.84f, 0.90f, alpha};
+    list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
+                                 fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(), e.mean,
+                                             stage.integrand->integral, e.variance),
+                                 label_size * 0.72f, c, TextAnchor::Center, false});
+  };
+  float alpha_a = static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0));
+  float alpha_b = state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0));
+  if (state.a != state.b) {
+    label(a, alpha_a);
+    estimate(a, pa, xa, alpha_a);
+  }
+  label(b, alpha_b);
+  estimate(b, pb, xb, alpha_b);
 }
 
 DrawList Composer::frame(double t) const {

@@ -31,7 +31,7 @@ class Composer {
     double title_y, label_y;
   };
   Layout PanelLayout(int p) const;
-  Camera StageCamera(const Stage& stage, const Layout& layout, double orbit_t) const;
+  Camera StageCamera(const Stage& stage, const View& view, const Layout& layout, double orbit_t) const;
   double OrbitTime(int p, double t) const;
   void DrawPanel(int p, const TimelineState& state, double t, DrawList& list) const;
 

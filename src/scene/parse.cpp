@@ -11,8 +11,8 @@ namespace {
 
 constexpr std::string_view kTopKeys[] = {"title", "points", "stage", "panel", "view", "highlight"};
 constexpr std::string_view kPointKeys[] = {"pattern", "count", "seed", "u"};
-constexpr std::string_view kStageKeys[] = {"warp", "label", "hold", "transition", "precision"};
-constexpr std::string_view kPanelKeys[] = {"title", "stage"};
+constexpr std::string_view kStageKeys[] = {"warp", "label", "hold", "transition", "precision", "integrand"};
+constexpr std::string_view kPanelKeys[] = {"title", "stage", "view"};
 constexpr std::string_view kViewKeys[] = {"elevation", "azimuth", "orbit", "scale", "grid_lines",
                                           "grid_resolution", "dot_radius", "axes"};
 constexpr std::string_view kHighlightKeys[] = {"ids", "row", "column", "radius_scale", "dim_others"};
@@ -93,6 +93,17 @@ Stage StageAt(const toml::node& node) {
       if (p != "double" && p != "float")
         FailAt(v.source(), "precision must be \"double\" or \"float\", not \"{}\"", p);
       stage.precision = p == "float" ? Precision::Float : Precision::Double;
+    } else if (key == "integrand") {
+      const std::string& i = StringAt(v, key);
+      stage.integrand = FindIntegrand(i);
+      if (!stage.integrand) {
+        std::vector<std::string_view> names;
+        for (const Integrand& known : Integrands()) names.push_back(known.name);
+        FailAt(v.source(), "unknown integrand \"{}\"{}", i, DidYouMean(i, names));
+      }
+      Domain d = stage.warp->domain();
+      if (d != Domain::Hemisphere && d != Domain::Sphere)
+        FailAt(v.source(), "an integrand is over directions; {} samples the {}", name, DomainName(d));
     } else if (Vec3* vec = stage.params.Vector(key)) {
       *vec = VectorAt(v, key);
     } else if (double* x = stage.params.Scalar(key)) {
@@ -239,13 +250,14 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
   if (const toml::node* title = root.get("title")) scene.title = StringAt(*title, "title");
   if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene);
+  if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   const toml::node* stages = root.get("stage");
   const toml::node* panels = root.get("panel");
   if (stages && panels) FailAt(panels->source(), "a scene has either [[stage]] or [[panel]], not both");
   if (!stages && !panels)
     FailAt(root.source(), "the scene has no [[stage]]; add one with warp = \"square\", for example");
   if (stages) {
-    scene.panels.push_back({scene.title, StagesAt(*stages, stages->source())});
+    scene.panels.push_back({scene.title, StagesAt(*stages, stages->source()), std::nullopt});
   } else {
     for (const toml::node& p : ArrayAt(*panels, "panel")) {
       const toml::table& t = TableAt(p, "a panel");
@@ -255,12 +267,15 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       const toml::node* s = t.get("stage");
       if (!s) FailAt(t.source(), "this panel has no [[panel.stage]]");
       panel.stages = StagesAt(*s, t.source());
+      if (const toml::node* view = t.get("view")) {
+        panel.view = scene.view;
+        ReadView(TableAt(*view, "view"), *panel.view);
+      }
       scene.panels.push_back(std::move(panel));
     }
     if (scene.panels.empty()) FailAt(panels->source(), "the panel list is empty");
     if (scene.panels.size() > 6) FailAt(panels->source(), "at most 6 panels fit a frame, not {}", scene.panels.size());
   }
-  if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   scene.dimension = 2;
   for (const Panel& panel : scene.panels)
     for (const Stage& stage : panel.stages) scene.dimension = std::max(scene.dimension, stage.warp->dimension());

@@ -2,9 +2,11 @@
 // A scene as the rest of the program sees it: validated, with every default filled in.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "math/integrand.h"
 #include "math/pointsets.h"
 #include "warps/warp.h"
 
@@ -34,20 +36,8 @@ struct Stage {
   WarpParams params;
   std::vector<ParamTrack> tracks;  ///< keyframed parameters
   Precision precision = Precision::Double;
+  const Integrand* integrand = nullptr;  ///< draw each point with its weight f/pdf, print the estimate
   std::string where;  ///< "file:line:col" of the stage table, for messages
-};
-
-/// One chain of stages drawn in its own part of the frame.
-struct Panel {
-  std::string title;
-  std::vector<Stage> stages;
-};
-
-/// Points drawn emphasised through every stage.
-struct Highlight {
-  std::vector<int> ids;
-  float radius_scale = 1.8f;
-  bool dim_others = true;
 };
 
 struct View {
@@ -60,6 +50,21 @@ struct View {
   double dot_radius = 0;           ///< px at 1080p; 0 picks from the point count
   bool show_axes = true;
 };
+
+/// One chain of stages drawn in its own part of the frame.
+struct Panel {
+  std::string title;
+  std::vector<Stage> stages;
+  std::optional<View> view;  ///< this panel's camera, where it differs from the scene's
+};
+
+/// Points drawn emphasised through every stage.
+struct Highlight {
+  std::vector<int> ids;
+  float radius_scale = 1.8f;
+  bool dim_others = true;
+};
+
 
 struct Scene {
   std::string name;   ///< file stem or built-in name: default output is <name>.mp4
