@@ -3,10 +3,12 @@
 // libav stays behind this header. Conversion (swscale) runs on the render workers, each with its
 // own FrameConverter; write() is called from one thread, in frame order.
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace warpreel {
 
@@ -14,6 +16,7 @@ enum class VideoFormat { Mp4, Webm, Gif, Y4m };
 
 /// The format an output path asks for by its extension ("-" is y4m on stdout), or nullopt.
 std::optional<VideoFormat> VideoFormatFromPath(std::string_view path);
+/// "mp4", "webm", "gif" or "y4m".
 std::string_view VideoFormatName(VideoFormat f);
 
 struct EncodeSettings {
@@ -22,10 +25,11 @@ struct EncodeSettings {
   int crf = -1;                   ///< -1: the format's default (23 for H.264, 32 for VP9)
   std::string preset = "medium";  ///< x264 preset; for VP9 mapped to cpu-used
   bool yuv444 = false;            ///< VP9 only: keep full-resolution chroma
-  std::string gif_dither = "sierra2_4a";  ///< paletteuse dither: none, bayer, floyd_steinberg, sierra2, sierra2_4a
+  /// GIF only, paletteuse dither: none, bayer, heckbert, floyd_steinberg, sierra2, sierra2_4a
+  std::string gif_dither = "sierra2_4a";
 };
 
-/// A frame as Cairo draws it: CAIRO_FORMAT_ARGB32 (premultiplied, native-endian 0xAARRGGBB), opaque.
+/// A frame as Cairo draws it: CAIRO_FORMAT_ARGB32 (native-endian 0xAARRGGBB), opaque.
 struct FrameView {
   const std::uint8_t* data = nullptr;
   int stride = 0;
@@ -71,6 +75,7 @@ class VideoEncoder {
   virtual void end_pass(int pass) = 0;
 };
 
+/// A failed open, conversion or write; the message names the file and libav's reason.
 struct EncodeError : std::exception {
   explicit EncodeError(std::string m) : message(std::move(m)) {}
   const char* what() const noexcept override { return message.c_str(); }
