@@ -61,7 +61,11 @@ inline Vec2 InvertUniformDiskConcentricSample(Vec2 p) {
   return {to_unit(a), to_unit(b)};
 }
 
-inline double UniformDiskPdf(Vec2 p) { return p.x * p.x + p.y * p.y <= 1 + 1e-12 ? InvPi<double> : 0.0; }
+/// Points within float rounding of the rim count as inside: a float sample at u1 = 1- can land
+/// at |p|^2 = 1 + 1e-7.
+inline double UniformDiskPdf(Vec2 p) {
+  return p.x * p.x + p.y * p.y <= 1 + 1e-6 ? InvPi<double> : 0.0;
+}
 
 struct UniformDiskPolar {
   static constexpr std::string_view kName = "uniform_disk_polar";

@@ -3,8 +3,12 @@
 
 #include "warps/adapter.h"
 #include "warps/disk.h"
+#include "warps/gaussian.h"
 #include "warps/hemisphere.h"
+#include "warps/microfacet.h"
+#include "warps/phase.h"
 #include "warps/square.h"
+#include "warps/triangle.h"
 
 namespace warpreel {
 namespace {
@@ -17,7 +21,10 @@ std::vector<const Warp*> Instances() {
 const std::vector<const Warp*>& Registry() {
   static const std::vector<const Warp*> kWarps =
       Instances<Square, Cube, UniformDiskPolar, UniformDiskConcentric, UniformHemisphere,
-                CosineHemisphere, UniformSphere>();
+                CosineHemisphere, UniformSphere, Exponential, Rayleigh, BoxMuller,
+                GaussianBoxMuller3D, GaussianInverseCdf3D, GaussianInverseCdf3DFast, TriangleFold,
+                TriangleBarycentricNaive, TriangleBarycentricSqrt, TriangleLowDistortion, GgxNdf,
+                GgxVndf, HenyeyGreenstein, VonMisesFisher>();
   return kWarps;
 }
 
