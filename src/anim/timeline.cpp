@@ -60,7 +60,9 @@ WarpParams ParamsAt(const Stage& stage, double t) {
 
 double SceneDuration(const Scene& scene) {
   double d = 0;
-  for (const Panel& panel : scene.panels) d = std::max(d, Timeline(panel).duration());
+  for (const Panel& panel : scene.panels)
+    d = std::max(d, panel.chart ? panel.chart->step * static_cast<double>(panel.chart->sample_counts.size())
+                                : Timeline(panel).duration());
   return d;
 }
 

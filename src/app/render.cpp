@@ -46,8 +46,25 @@ int Run(const RenderOptions& o) {
   FrameSize size = ResolveFrameSize(o.frame);
   int total = FrameCount(SceneDuration(scene), size.fps);
 
-  // Frames A:B, either end optional
+  bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
+  std::string output = o.output.empty() ? scene.name + ".mp4" : o.output;
+  std::optional<VideoFormat> format;
+  if (!frames_only) {
+    format = VideoFormatFromPath(output);
+    if (!format)
+      throw UserError(fmt::format("-o {}: unknown video format; use .mp4, .webm, .gif or .y4m (or - for y4m on stdout)", output));
+    // GIF delays are in 1/100 s and browsers slow anything faster than 50 fps down: a preset's
+    // 60 fps becomes 50 unless --fps asks otherwise
+    if (*format == VideoFormat::Gif && o.frame.fps == 0 && size.fps > 50) {
+      size.fps = 50;
+      total = FrameCount(SceneDuration(scene), size.fps);
+    }
+    if (*format != VideoFormat::Gif && (size.width % 2 || size.height % 2))
+      throw UserError(fmt::format("--size {}x{}: {} needs an even width and height (yuv420p)", size.width, size.height,
+                                  VideoFormatName(*format)));
+  }
   int first = 0, last = total;
+  // Frames A:B, either end optional
   if (!o.frames.empty()) {
     auto colon = o.frames.find(':');
     if (colon == std::string::npos) throw UserError(fmt::format("--frames {}: expected A:B, e.g. --frames 0:120", o.frames));
@@ -63,17 +80,6 @@ int Run(const RenderOptions& o) {
       throw UserError(fmt::format("--frames {}: the scene has frames 0:{} at {} fps", o.frames, total, size.fps));
   }
 
-  bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
-  std::string output = o.output.empty() ? scene.name + ".mp4" : o.output;
-  std::optional<VideoFormat> format;
-  if (!frames_only) {
-    format = VideoFormatFromPath(output);
-    if (!format)
-      throw UserError(fmt::format("-o {}: unknown video format; use .mp4, .webm, .gif or .y4m (or - for y4m on stdout)", output));
-    if (*format != VideoFormat::Gif && (size.width % 2 || size.height % 2))
-      throw UserError(fmt::format("--size {}x{}: {} needs an even width and height (yuv420p)", size.width, size.height,
-                                  VideoFormatName(*format)));
-  }
   double pixels = static_cast<double>(last - first) * size.width * size.height;
   if (pixels > kHugePixels && !o.allow_huge)
     throw UserError(fmt::format("{} frames of {}x{} is {:.0f} gigapixels, hours of rendering; pass --allow-huge to insist",

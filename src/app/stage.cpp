@@ -27,6 +27,7 @@ struct StageOptions {
 
 int StageIndex(const Panel& panel, const std::string& which) {
   int n = static_cast<int>(panel.stages.size());
+  if (panel.chart) throw UserError("this panel is a histogram of estimates; it has no stages (render the scene instead)");
   char* end = nullptr;
   long k = std::strtol(which.c_str(), &end, 10);
   if (!which.empty() && *end == '\0') {

@@ -73,8 +73,13 @@ Camera Blend(const Camera& a, const Camera& b, double s) {
 Composer::Composer(const StageCache& cache, int width, int height)
     : cache_(&cache), width_(width), height_(height), duration_(SceneDuration(cache.scene())) {
   const Scene& scene = cache.scene();
+  charts_ = PrepareCharts(scene);
   for (const Panel& panel : scene.panels) {
     PanelView view{Timeline(panel), {0.0}};
+    if (panel.chart) {
+      panels_.push_back(std::move(view));
+      continue;
+    }
     // The orbit advances only while 3D stages are on screen, so planar stages stay square-on
     int steps = static_cast<int>(std::ceil(duration_ / kOrbitStep)) + 1;
     double spent = 0;
@@ -130,6 +135,16 @@ Camera Composer::StageCamera(const Stage& stage, const View& view, const Layout&
 void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& list) const {
   const Scene& scene = cache_->scene();
   const Panel& panel = scene.panels[p];
+  float px = static_cast<float>(height_) / 1080.0f;
+  if (panel.chart) {
+    Layout layout = PanelLayout(p);
+    if (!panel.title.empty())
+      list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px, kText, TextAnchor::Center, true});
+    double margin = 0.08 * layout.width;
+    DrawChart(*panel.chart, charts_[p], t, layout.centre.x - layout.width / 2 + margin, layout.centre.y - layout.height / 2,
+              layout.centre.x + layout.width / 2 - margin, height_ - 0.02 * height_, px, list);
+    return;
+  }
   const Stage& a = panel.stages[state.a];
   const Stage& b = panel.stages[state.b];
   WarpParams pa = StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel, state.a));
@@ -138,7 +153,6 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   Layout layout = PanelLayout(p);
   double orbit = OrbitTime(p, t);
   Camera camera = Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
-  float px = static_cast<float>(height_) / 1080.0f;
 
   // Guides under the points
   if (state.a != state.b) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
@@ -230,7 +244,7 @@ DrawList Composer::frame(double t) const {
   list.height = height_;
   const Scene& scene = cache_->scene();
   for (std::size_t p = 0; p < scene.panels.size(); ++p)
-    DrawPanel(static_cast<int>(p), panels_[p].timeline.at(t), t, list);
+    DrawPanel(static_cast<int>(p), scene.panels[p].chart ? TimelineState{} : panels_[p].timeline.at(t), t, list);
   if (!scene.title.empty()) {
     float px = static_cast<float>(height_) / 1080.0f;
     list.items.emplace_back(Text{Vec2f(width_ / 2.0f, 0.065f * height_), scene.title, 36 * px, kText, TextAnchor::Center, true});

@@ -5,6 +5,7 @@
 
 #include "anim/timeline.h"
 #include "render/camera.h"
+#include "render/chart.h"
 #include "render/drawlist.h"
 #include "render/stage_points.h"
 
@@ -39,6 +40,7 @@ class Composer {
   int width_, height_;
   double duration_;
   std::vector<PanelView> panels_;
+  std::vector<ChartData> charts_;  ///< per panel; empty runs for stage panels
 };
 
 /// Blends two cameras by s (elevation, azimuth, target and zoom alike).

@@ -243,6 +243,8 @@ void ReadHighlight(const toml::table& t, Scene& scene) {
 
 }  // namespace
 
+Panel ChartPanelAt(const toml::table& t);
+
 Scene SceneFromTable(const toml::table& root, const std::string& source, const std::string& name) {
   Scene scene;
   scene.name = name;
@@ -257,10 +259,14 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   if (!stages && !panels)
     FailAt(root.source(), "the scene has no [[stage]]; add one with warp = \"square\", for example");
   if (stages) {
-    scene.panels.push_back({scene.title, StagesAt(*stages, stages->source()), std::nullopt});
+    scene.panels.push_back({scene.title, StagesAt(*stages, stages->source()), std::nullopt, std::nullopt});
   } else {
     for (const toml::node& p : ArrayAt(*panels, "panel")) {
       const toml::table& t = TableAt(p, "a panel");
+      if (t.get("kind")) {
+        scene.panels.push_back(ChartPanelAt(t));
+        continue;
+      }
       for (auto&& [k, v] : t) RejectUnknownKey(k, v, kPanelKeys, "a [[panel]]");
       Panel panel;
       if (const toml::node* title = t.get("title")) panel.title = StringAt(*title, "title");

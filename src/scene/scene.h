@@ -8,6 +8,7 @@
 
 #include "math/integrand.h"
 #include "math/pointsets.h"
+#include "stats/estimator.h"
 #include "warps/warp.h"
 
 namespace warpreel {
@@ -51,11 +52,22 @@ struct View {
   bool show_axes = true;
 };
 
+/// A panel of Monte Carlo estimates: a histogram of M estimates that builds up over the
+/// animation, one step per sample count N, with the true and predicted values marked.
+struct ChartPanel {
+  EstimatorSpec estimator;         ///< estimator.samples is replaced by each of sample_counts
+  std::vector<int> sample_counts;  ///< N of each step
+  double step = 4.0;               ///< seconds per step
+  std::optional<std::array<double, 2>> range;  ///< the x range; shared across panels when unset
+  std::string label;
+};
+
 /// One chain of stages drawn in its own part of the frame.
 struct Panel {
   std::string title;
   std::vector<Stage> stages;
   std::optional<View> view;  ///< this panel's camera, where it differs from the scene's
+  std::optional<ChartPanel> chart;  ///< set for chart panels, which have no stages
 };
 
 /// Points drawn emphasised through every stage.
