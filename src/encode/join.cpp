@@ -79,6 +79,14 @@ void JoinVideos(const std::vector<std::string>& inputs, const std::string& outpu
 
   av::PacketPtr packet = av::AllocPacket();
   std::int64_t offset = 0;  // where the next segment starts, in the output's time base
+  // Our frames sit at multiples of 1/fps. Counting in frames and rounding once to the output's
+  // time base puts every joined frame where the single render put it: adding rounded segment
+  // ends drifts in a coarse base (WebM's 1 ms holds 1/15 s as 66 or 67).
+  const AVRational rate =
+      reference->avg_frame_rate.num ? reference->avg_frame_rate : reference->r_frame_rate;
+  const bool by_frame = rate.num > 0 && rate.den > 0;
+  const AVRational frame = by_frame ? av_inv_q(rate) : AVRational{1, 1};
+  std::int64_t frames_before = 0, end_frame = 0;  // frames of the segments already written
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     av::InputContextPtr opened = i == 0 ? nullptr : av::OpenInput(inputs[i]);
     AVFormatContext* segment = i == 0 ? first.get() : opened.get();
@@ -100,9 +108,22 @@ void JoinVideos(const std::vector<std::string>& inputs, const std::string& outpu
       if (start == AV_NOPTS_VALUE) start = packet->pts;
       if (packet->pts != AV_NOPTS_VALUE) packet->pts -= start;
       if (packet->dts != AV_NOPTS_VALUE) packet->dts -= start;
-      av_packet_rescale_ts(packet.get(), in->time_base, stream->time_base);
-      if (packet->pts != AV_NOPTS_VALUE) packet->pts += offset;
-      if (packet->dts != AV_NOPTS_VALUE) packet->dts += offset;
+      if (by_frame && packet->pts != AV_NOPTS_VALUE) {
+        // In frames of the joined video, then rounded once into the output's time base
+        const auto to_output = [&](std::int64_t t) {
+          return av_rescale_q(av_rescale_q(t, in->time_base, frame) + frames_before, frame,
+                              stream->time_base);
+        };
+        const std::int64_t f = av_rescale_q(packet->pts, in->time_base, frame) + frames_before;
+        if (packet->dts != AV_NOPTS_VALUE) packet->dts = to_output(packet->dts);
+        packet->pts = av_rescale_q(f, frame, stream->time_base);
+        packet->duration = av_rescale_q(f + 1, frame, stream->time_base) - packet->pts;
+        end_frame = std::max(end_frame, f + 1);
+      } else {
+        av_packet_rescale_ts(packet.get(), in->time_base, stream->time_base);
+        if (packet->pts != AV_NOPTS_VALUE) packet->pts += offset;
+        if (packet->dts != AV_NOPTS_VALUE) packet->dts += offset;
+      }
       if (packet->pts != AV_NOPTS_VALUE) end = std::max(end, packet->pts + packet->duration);
       packet->stream_index = stream->index;
       packet->pos = -1;
@@ -110,6 +131,7 @@ void JoinVideos(const std::vector<std::string>& inputs, const std::string& outpu
                 fmt::format("writing {} into {}", inputs[i], output));
     }
     offset = end;
+    frames_before = end_frame;
   }
   av::Check(av_write_trailer(out.get()), fmt::format("finishing {}", output));
   av::Check(avio_closep(&out->pb), fmt::format("closing {}", output));
