@@ -1,0 +1,120 @@
+#include "render/dot_blit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "render/raster_color.h"
+
+namespace warpreel {
+namespace {
+
+/// x / 255 rounded to nearest, exact for x <= 255 * 255; 16-bit, so it vectorises to pmullw.
+inline std::uint16_t Div255(std::uint16_t x) {
+  x += 128;
+  return (x + (x >> 8)) >> 8;
+}
+
+constexpr int kChunkBytes = 4 * kDotChunk;
+
+/// A premultiplied colour as the bytes of kDotChunk ARGB32 pixels in memory order (b, g, r, a
+/// on little-endian machines), and its alpha repeated in every byte.
+struct ChunkColor {
+  alignas(16) std::uint8_t channel[kChunkBytes];
+  alignas(16) std::uint8_t alpha[kChunkBytes];
+  bool visible = false;
+};
+
+ChunkColor Pack(const Rgba& c) {
+  const std::uint32_t a = ColorByte(c.a);
+  const auto premultiplied = [a](float v) { return Div255(std::uint16_t(ColorByte(v) * a)); };
+  const std::uint32_t argb =
+      (a << 24) | (premultiplied(c.r) << 16) | (premultiplied(c.g) << 8) | premultiplied(c.b);
+  ChunkColor packed;
+  for (int i = 0; i < kDotChunk; ++i) std::memcpy(packed.channel + 4 * i, &argb, 4);
+  std::fill_n(packed.alpha, kChunkBytes, std::uint8_t(a));
+  packed.visible = a > 0;
+  return packed;
+}
+
+/// Premultiplied "over" of one byte: source channel s with alpha a at coverage c onto d. The
+/// result stays <= 255 (the source is <= its alpha, the kept destination <= 255 - alpha), and
+/// coverage 0 returns d exactly.
+inline std::uint8_t OverByte(std::uint8_t d, std::uint16_t c, std::uint8_t s, std::uint8_t a) {
+  const std::uint16_t keep = 255 - Div255(c * a);
+  return std::uint8_t(Div255(c * s) + Div255(d * keep));
+}
+
+/// OverByte for whole chunks: a fixed trip count, so -O2 turns it into straight vector code.
+inline void OverChunk(std::uint8_t* __restrict d, const std::uint8_t* __restrict cover,
+                      const ChunkColor& __restrict s) {
+  for (int i = 0; i < kChunkBytes; ++i) d[i] = OverByte(d[i], cover[i], s.channel[i], s.alpha[i]);
+}
+
+/// OverByte for the first `bytes` bytes of a chunk (one cut by the image's edge).
+inline void OverPart(std::uint8_t* d, const std::uint8_t* cover, const ChunkColor& s, int bytes) {
+  for (int i = 0; i < bytes; ++i) d[i] = OverByte(d[i], cover[i], s.channel[i], s.alpha[i]);
+}
+
+/// Blends sprite s with its top-left pixel at (x0, y0), clipped to the image: the fill, then
+/// the rim over it, chunk by chunk while the pixels are in cache.
+void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
+                Image& image) {
+  const int row_begin = std::max(0, -y0), row_end = std::min(s.size, image.height - y0);
+  const bool has_ring = !s.ring.empty();
+  for (int sy = row_begin; sy < row_end; ++sy) {
+    std::uint8_t* row = image.pixels.data() + std::size_t(y0 + sy) * image.stride;
+    const std::size_t sprite_row = std::size_t(4) * sy * s.pitch;
+    for (int chunk = s.spans[sy].begin; chunk < s.spans[sy].end; ++chunk) {
+      const int sx = chunk * kDotChunk, x = x0 + sx;
+      const std::uint8_t* cover = s.fill.data() + sprite_row + 4 * sx;
+      const std::uint8_t* ring = has_ring ? s.ring.data() + sprite_row + 4 * sx : nullptr;
+      if (x >= 0 && x + kDotChunk <= image.width) {
+        OverChunk(row + 4 * x, cover, fill);
+        if (has_ring) OverChunk(row + 4 * x, ring, rim);
+        continue;
+      }
+      // A chunk across the image's left or right edge: blend only its pixels inside.
+      const int begin = std::max(0, -x), end = std::min(kDotChunk, image.width - x);
+      if (begin >= end) continue;
+      std::uint8_t* d = row + 4 * (x + begin);
+      OverPart(d, cover + 4 * begin, fill, 4 * (end - begin));
+      if (has_ring) OverPart(d, ring + 4 * begin, rim, 4 * (end - begin));
+    }
+  }
+}
+
+/// v in 1/kDotSubpixels px, at least one step (a dot never vanishes by rounding).
+int Quantise(float v) {
+  return std::max(1, static_cast<int>(std::lround(v * kDotSubpixels)));
+}
+
+}  // namespace
+
+void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites) {
+  const ChunkColor rim = Pack(batch.outline_color);
+  const float outline =
+      batch.outline > 0 && rim.visible ? std::min(batch.outline, kMaxDotRadius) : 0;
+  const int outline_q = outline > 0 ? Quantise(outline) : 0;
+  for (const Dot& dot : batch.dots) {
+    if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) continue;
+    const ChunkColor fill = Pack(dot.color);
+    if (!fill.visible && outline_q == 0) continue;
+    const float radius = std::min(dot.radius, kMaxDotRadius);
+    // Reject far-away dots in float, before any conversion to int could overflow.
+    const float extent = radius + 0.5f * outline + 1;
+    if (dot.p.x + extent < 0 || dot.p.x - extent > image.width || dot.p.y + extent < 0 ||
+        dot.p.y - extent > image.height)
+      continue;
+    const long qx = std::lround(dot.p.x * kDotSubpixels);
+    const long qy = std::lround(dot.p.y * kDotSubpixels);
+    // kDotSubpixels is 16: an arithmetic shift is the floor division, the mask its remainder.
+    static_assert(kDotSubpixels == 16);
+    const int ix = static_cast<int>(qx >> 4), iy = static_cast<int>(qy >> 4);
+    const DotSprite& s = sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15));
+    BlitSprite(s, ix - s.reach, iy - s.reach, fill, rim, image);
+  }
+}
+
+}  // namespace warpreel

@@ -1,0 +1,14 @@
+#pragma once
+// Composites dots into an ARGB32 image from cached coverage sprites with integer premultiplied
+// "over": about a tenth of the cost of one Cairo arc fill per dot.
+#include "render/dot_sprites.h"
+#include "render/drawlist.h"
+#include "render/raster.h"
+
+namespace warpreel {
+
+/// Draws the batch's dots in order over image: each dot's disc, then its rim on top (painted as
+/// an SVG circle's fill and stroke are). Dots partly or wholly outside the image are clipped.
+void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites);
+
+}  // namespace warpreel

@@ -1,0 +1,70 @@
+#pragma once
+// Anti-aliased coverage sprites of dots, computed once per (radius, rim, subpixel offset) and
+// cached, so that drawing a dot is one 8-bit blend per pixel instead of a Cairo path fill.
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace warpreel {
+
+/// Dot centres, radii and rims are quantised to 1/kDotSubpixels px (at most 1/32 px off).
+inline constexpr int kDotSubpixels = 16;
+
+/// Radii above this are drawn at this size by both backends: a sprite costs O(r^2) to build and
+/// to keep per subpixel offset, and a sampling diagram has no use for dots this large.
+inline constexpr float kMaxDotRadius = 64;
+
+/// Pixels the blitter blends per step; sprite rows are padded to a multiple of it, so its inner
+/// loop has a fixed trip count and compiles to vector code at -O2.
+inline constexpr int kDotChunk = 4;
+
+/// Chunks [begin, end) of a sprite row whose coverage is not zero.
+struct SpriteSpan {
+  int begin = 0, end = 0;
+};
+
+/// The 8-bit coverage of one dot shape at one subpixel offset. Each pixel's coverage is stored
+/// four times, once per byte of the ARGB32 pixel it blends into, so the blend runs byte-wise.
+/// The dot's centre lies in pixel (reach, reach); pixels past size in a row have coverage 0.
+struct DotSprite {
+  int size = 0;  ///< width and height of the covered square, px
+  int reach = 0;
+  int pitch = 0;                   ///< pixels per stored row: size rounded up to kDotChunk
+  std::vector<std::uint8_t> fill;  ///< the disc of the dot's radius, 4 * pitch * size bytes
+  std::vector<std::uint8_t>
+      ring;                       ///< the rim, an annulus centred on the disc's edge; empty if none
+  std::vector<SpriteSpan> spans;  ///< per row, the chunks where fill or ring is not zero
+};
+
+/// Builds the sprite of a disc of radius radius_q and a rim of width outline_q (both in
+/// 1/kDotSubpixels px) whose centre is (sx, sy)/kDotSubpixels px right of and below the top-left
+/// corner of its centre pixel.
+DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy);
+
+/// A cache of sprites, filled lazily: a frame only builds the shapes and offsets it uses.
+class DotSprites {
+ public:
+  /// A cache that starts over whenever it holds more than budget_bytes (continuous radii, as
+  /// for dots sized by weight, build many shapes). Sprites are pure functions of their key, so
+  /// starting over never changes a pixel, only the time to draw.
+  explicit DotSprites(std::size_t budget_bytes = std::size_t(64) << 20) : budget_(budget_bytes) {}
+  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use. The
+  /// reference stays valid until the next call.
+  const DotSprite& get(int radius_q, int outline_q, int sx, int sy);
+  /// Bytes held by built sprites.
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  /// All subpixel offsets of one (radius, rim) shape; size == 0 marks an offset not built yet.
+  struct Shape {
+    std::vector<DotSprite> offsets = std::vector<DotSprite>(kDotSubpixels * kDotSubpixels);
+  };
+  std::unordered_map<std::uint64_t, Shape> shapes_;
+  std::uint64_t last_key_ = ~std::uint64_t(0);
+  Shape* last_shape_ = nullptr;
+  std::size_t budget_;
+  std::size_t bytes_ = 0;
+};
+
+}  // namespace warpreel

@@ -1,0 +1,163 @@
+#include "render/raster.h"
+
+#include <cairo.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+#include <type_traits>
+
+#include "render/dot_blit.h"
+#include "render/dot_sprites.h"
+#include "render/raster_text.h"
+
+namespace warpreel {
+namespace {
+
+struct SurfaceDeleter {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+};
+struct ContextDeleter {
+  void operator()(cairo_t* cr) const { cairo_destroy(cr); }
+};
+using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
+using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
+
+// Larger frames than 16k x 16k are a mistake in a scene, not a picture.
+constexpr int kMaxSide = 16384;
+
+bool Finite(Vec2f p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+/// A Cairo image surface over image's own pixels (no copy).
+SurfacePtr SurfaceOver(const Image& image) {
+  // Cairo only reads the pixels when it writes a PNG; the const_cast never leads to a write.
+  SurfacePtr surface(cairo_image_surface_create_for_data(
+      const_cast<unsigned char*>(image.pixels.data()), CAIRO_FORMAT_ARGB32, image.width,
+      image.height, image.stride));
+  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(
+        fmt::format("cannot create a {}x{} Cairo surface: {}", image.width, image.height,
+                    cairo_status_to_string(cairo_surface_status(surface.get()))));
+  return surface;
+}
+
+void DrawPolyline(cairo_t* cr, const Polyline& line) {
+  if (line.points.size() < 2 || !(line.width > 0)) return;
+  for (Vec2f p : line.points)
+    if (!Finite(p)) return;  // the SVG writer skips the same lines
+  cairo_new_path(cr);
+  cairo_move_to(cr, line.points[0].x, line.points[0].y);
+  for (std::size_t i = 1; i < line.points.size(); ++i)
+    cairo_line_to(cr, line.points[i].x, line.points[i].y);
+  if (line.closed) cairo_close_path(cr);
+  cairo_set_line_width(cr, line.width);
+  const double dash = line.dash;
+  cairo_set_dash(cr, &dash, line.dash > 0 ? 1 : 0, 0);
+  SetSourceColor(cr, line.color);
+  cairo_stroke(cr);
+}
+
+void DrawRect(cairo_t* cr, const Rect& rect) {
+  if (!Finite(rect.p0) || !Finite(rect.p1)) return;
+  const double x = std::min(rect.p0.x, rect.p1.x), y = std::min(rect.p0.y, rect.p1.y);
+  cairo_rectangle(cr, x, y, std::abs(rect.p1.x - rect.p0.x), std::abs(rect.p1.y - rect.p0.y));
+  SetSourceColor(cr, rect.fill);
+  cairo_fill(cr);
+}
+
+}  // namespace
+
+struct Rasterizer::Impl {
+  Image image;
+  SurfacePtr surface;
+  ContextPtr cr;
+  DotSprites sprites;
+  TextPainter text;
+
+  /// Reallocates the image and the Cairo objects over it when the frame size changes.
+  void resize(int width, int height) {
+    if (surface && image.width == width && image.height == height) return;
+    if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide)
+      throw std::invalid_argument(fmt::format("cannot rasterise a {}x{} frame", width, height));
+    cr.reset();
+    surface.reset();
+    image.width = width;
+    image.height = height;
+    image.stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, width);
+    image.pixels.assign(std::size_t(image.stride) * height, 0);
+    surface = SurfaceOver(image);
+    cr.reset(cairo_create(surface.get()));
+  }
+
+  /// Resets the state a previous frame (or a failed one) may have left in the context.
+  void begin_frame(const Rgba& background) {
+    if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) cr.reset(cairo_create(surface.get()));
+    cairo_t* c = cr.get();
+    cairo_identity_matrix(c);
+    cairo_reset_clip(c);
+    cairo_set_operator(c, CAIRO_OPERATOR_SOURCE);
+    SetSourceColor(c, background);
+    cairo_paint(c);
+    cairo_set_operator(c, CAIRO_OPERATOR_OVER);
+    cairo_set_antialias(c, CAIRO_ANTIALIAS_DEFAULT);
+    cairo_set_line_cap(c, CAIRO_LINE_CAP_BUTT);
+    cairo_set_line_join(c, CAIRO_LINE_JOIN_MITER);
+    // SVG's default miter limit, so sharp corners of grid lines look the same in both.
+    cairo_set_miter_limit(c, 4);
+  }
+
+  void draw(const DotBatch& batch) {
+    // The blitter writes the pixels behind Cairo's back: hand them over and back.
+    cairo_surface_flush(surface.get());
+    BlitDots(batch, image, sprites);
+    cairo_surface_mark_dirty(surface.get());
+  }
+  void draw(const Polyline& line) { DrawPolyline(cr.get(), line); }
+  void draw(const Rect& rect) { DrawRect(cr.get(), rect); }
+  void draw(const Text& t) { text.draw(cr.get(), t); }
+};
+
+Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
+Rasterizer::~Rasterizer() = default;
+
+const Image& Rasterizer::draw(const DrawList& list) {
+  impl_->resize(list.width, list.height);
+  impl_->begin_frame(list.background);
+  for (const DrawItem& item : list.items)
+    std::visit([this](const auto& x) { impl_->draw(x); }, item);
+  cairo_surface_flush(impl_->surface.get());
+  if (cairo_status_t status = cairo_status(impl_->cr.get()); status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(
+        fmt::format("Cairo failed to draw a frame: {}", cairo_status_to_string(status)));
+  return impl_->image;
+}
+
+void WritePng(const Image& image, const std::string& path) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.stride != cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, image.width) ||
+      image.pixels.size() < std::size_t(image.stride) * image.height)
+    throw std::invalid_argument(fmt::format("cannot write {}: not an ARGB32 image", path));
+  SurfacePtr surface = SurfaceOver(image);
+  // Written under a temporary name and renamed, so a failed write never leaves a truncated
+  // PNG under the real name.
+  const std::string partial = path + ".part";
+  if (cairo_status_t status = cairo_surface_write_to_png(surface.get(), partial.c_str());
+      status != CAIRO_STATUS_SUCCESS) {
+    std::remove(partial.c_str());
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {}", path, cairo_status_to_string(status)));
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, path, error);
+  if (error) {
+    std::remove(partial.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path, error.message()));
+  }
+}
+
+}  // namespace warpreel

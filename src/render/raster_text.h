@@ -1,0 +1,30 @@
+#pragma once
+// Text through Cairo with kFontFamily found by fontconfig and loaded with fixed rendering options
+// (grey antialiasing, no hinting, unrounded metrics), so labels have the same pixels everywhere.
+#include <cairo.h>
+
+#include "render/drawlist.h"
+
+namespace warpreel {
+
+/// Sets c, quantised to bytes as the dot blitter and the SVG writer quantise it, as cr's source.
+void SetSourceColor(cairo_t* cr, const Rgba& c);
+
+/// Draws Text items; resolves the regular and bold faces on first use.
+class TextPainter {
+ public:
+  TextPainter() = default;
+  ~TextPainter();
+  TextPainter(const TextPainter&) = delete;
+  TextPainter& operator=(const TextPainter&) = delete;
+  /// Draws text with its anchor point on the baseline at text.p. Throws UserError if fontconfig
+  /// cannot find kFontFamily (another font would change every label's pixels).
+  void draw(cairo_t* cr, const Text& text);
+
+ private:
+  cairo_font_face_t* face(bool bold);
+  cairo_font_face_t* faces_[2] = {nullptr, nullptr};
+  cairo_font_options_t* options_ = nullptr;
+};
+
+}  // namespace warpreel

@@ -1,0 +1,349 @@
+// The raster and SVG backends: coverage and placement of dots, clipping, determinism, text, and
+// an SVG that parses and agrees with the raster.
+#include <cairo.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "render/dot_sprites.h"
+#include "render/raster.h"
+#include "render/svg.h"
+#include "render/svg_xml.h"
+
+using namespace warpreel;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::uint32_t Pixel(const Image& im, int x, int y) {
+  std::uint32_t v;
+  std::memcpy(&v, im.pixels.data() + std::size_t(y) * im.stride + 4 * x, 4);
+  return v;
+}
+
+/// A list on a transparent background, so alpha is exactly the coverage drawn.
+DrawList Transparent(int w, int h) {
+  DrawList list;
+  list.width = w;
+  list.height = h;
+  list.background = {0, 0, 0, 0};
+  return list;
+}
+
+DrawList OneDot(Vec2f p, float r, float outline = 0) {
+  DrawList list = Transparent(64, 48);
+  DotBatch batch;
+  batch.dots.push_back({p, r, {1, 1, 1, 1}});
+  batch.outline = outline;
+  list.items.push_back(batch);
+  return list;
+}
+
+struct Moments {
+  double sum = 0, x = 0, y = 0;
+};
+
+/// Total alpha (in units of one fully covered pixel) and its centroid, at pixel centres.
+Moments AlphaMoments(const Image& im) {
+  Moments m;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const double a = (Pixel(im, x, y) >> 24) / 255.0;
+      m.sum += a;
+      m.x += a * (x + 0.5);
+      m.y += a * (y + 0.5);
+    }
+  if (m.sum > 0) m.x /= m.sum, m.y /= m.sum;
+  return m;
+}
+
+DrawList ManyDots(int n, float outline, std::uint32_t seed) {
+  DrawList list;
+  list.width = 1920;
+  list.height = 1080;
+  std::mt19937 rng(seed);
+  const auto u = [&] { return (rng() >> 8) * (1.0f / 16777216.0f); };
+  DotBatch batch;
+  batch.outline = outline;
+  for (int i = 0; i < n; ++i)
+    batch.dots.push_back({{u() * 1940 - 10, u() * 1100 - 10}, 2 + 2 * u(), {u(), u(), u(), 1}});
+  list.items.push_back(batch);
+  return list;
+}
+
+std::size_t Count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+  return n;
+}
+
+/// A minimal XML well-formedness check: balanced, properly nested tags, quoted attributes, no
+/// raw '<' or stray '&' in text or values, one root. Returns "" or what is wrong.
+std::string XmlProblem(const std::string& s) {
+  std::vector<std::string> open;
+  int roots = 0;
+  const auto entity_ok = [&](std::size_t i) {
+    for (const char* e : {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"})
+      if (s.compare(i, std::strlen(e), e) == 0) return true;
+    return false;
+  };
+  for (std::size_t i = 0; i < s.size();) {
+    if (s[i] == '&' && !entity_ok(i)) return "bad entity at " + std::to_string(i);
+    if (s[i] != '<') {
+      if (static_cast<unsigned char>(s[i]) < 0x20 && s[i] != '\n' && s[i] != '\t') return "control";
+      ++i;
+      continue;
+    }
+    if (s.compare(i, 2, "<?") == 0) {
+      i = s.find("?>", i);
+      if (i == std::string::npos) return "open <?";
+      i += 2;
+      continue;
+    }
+    const bool closing = s[i + 1] == '/';
+    std::size_t j = i + (closing ? 2 : 1);
+    const std::size_t name_begin = j;
+    while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '-')) ++j;
+    const std::string name = s.substr(name_begin, j - name_begin);
+    if (name.empty()) return "empty tag name at " + std::to_string(i);
+    if (closing) {
+      if (open.empty() || open.back() != name || s[j] != '>') return "unbalanced </" + name + ">";
+      open.pop_back();
+      i = j + 1;
+      continue;
+    }
+    while (j < s.size() && s[j] != '>' && s[j] != '/') {
+      while (s[j] == ' ') ++j;
+      if (s[j] == '>' || s[j] == '/') break;
+      const std::size_t eq = s.find('=', j);
+      if (eq == std::string::npos || s[eq + 1] != '"') return "unquoted attribute in <" + name;
+      const std::size_t close = s.find('"', eq + 2);
+      if (close == std::string::npos) return "open attribute";
+      for (std::size_t k = eq + 2; k < close; ++k)
+        if (s[k] == '<' || (s[k] == '&' && !entity_ok(k))) return "raw < or & in attribute";
+      j = close + 1;
+    }
+    if (open.empty() && ++roots > 1) return "two roots";
+    if (s[j] == '/') {
+      if (s[j + 1] != '>') return "bad />";
+      i = j + 2;
+    } else {
+      open.push_back(name);
+      i = j + 1;
+    }
+  }
+  return open.empty() && roots == 1 ? "" : "unclosed <" + (open.empty() ? "" : open.back());
+}
+
+}  // namespace
+
+TEST_CASE("a dot's total coverage is its area", "[render]") {
+  Rasterizer raster;
+  for (float r : {0.75f, 1.5f, 3.0f, 7.25f})
+    for (Vec2f p : {Vec2f{30, 20}, Vec2f{30.3f, 20.71f}, Vec2f{31.93f, 22.5f}}) {
+      const Moments m = AlphaMoments(raster.draw(OneDot(p, r)));
+      INFO("r = " << r << " at " << p.x << ", " << p.y << ": coverage " << m.sum);
+      CHECK(m.sum == Approx(kPi * r * r).epsilon(0.02));
+    }
+}
+
+TEST_CASE("a dot at a subpixel offset is centred where it was placed", "[render]") {
+  Rasterizer raster;
+  for (float dx : {0.0f, 0.13f, 0.37f, 0.5f, 0.81f, 0.97f})
+    for (float dy : {0.0f, 0.29f, 0.66f}) {
+      const Vec2f p{30 + dx, 20 + dy};
+      const Moments m = AlphaMoments(raster.draw(OneDot(p, 2.5f)));
+      INFO("placed at " << p.x << ", " << p.y << ", centroid " << m.x << ", " << m.y);
+      CHECK(std::abs(m.x - p.x) < 0.05);
+      CHECK(std::abs(m.y - p.y) < 0.05);
+    }
+}
+
+TEST_CASE("dots partly outside the frame are clipped, far ones and bad ones skipped", "[render]") {
+  Rasterizer raster;
+  // Centre 2 px left of the frame: only the segment beyond x = 0 remains.
+  const float r = 3, d = 2;
+  const double segment = r * r * std::acos(d / r) - d * std::sqrt(r * r - d * d);
+  CHECK(AlphaMoments(raster.draw(OneDot({-d, 20}, r))).sum == Approx(segment).epsilon(0.03));
+  // A dot on the corner keeps a quarter; on the right edge half.
+  CHECK(AlphaMoments(raster.draw(OneDot({64, 48}, 5))).sum == Approx(kPi * 25 / 4).epsilon(0.03));
+  CHECK(AlphaMoments(raster.draw(OneDot({64, 20}, 5))).sum == Approx(kPi * 25 / 2).epsilon(0.03));
+
+  DrawList list = Transparent(64, 48);
+  DotBatch batch;
+  const float nan = std::nanf(""), inf = INFINITY;
+  for (Vec2f p : {Vec2f{-1e30f, 5}, Vec2f{5, 1e30f}, Vec2f{nan, 5}, Vec2f{inf, -inf},
+                  Vec2f{-3.1f, -3.1f}, Vec2f{66.9f, 50.9f}, Vec2f{2e9f, 2e9f}})
+    batch.dots.push_back({p, 3, {1, 1, 1, 1}});
+  for (float bad_r : {0.0f, -1.0f, nan, inf, 1e9f})
+    batch.dots.push_back({{-400, 9}, bad_r, {1, 1, 1, 1}});
+  batch.outline = nan;
+  list.items.push_back(batch);
+  const Image& im = raster.draw(list);
+  CHECK(AlphaMoments(im).sum == 0);  // every dot misses the frame (or is not a dot)
+}
+
+TEST_CASE("a rim adds a translucent ring centred on the dot's edge", "[render]") {
+  Rasterizer raster;
+  const float r = 4, w = 1.5f;
+  // Fill alpha 1 inside r; the 0.6 rim over it changes no alpha there and adds 0.6 outside.
+  const double expected = kPi * r * r + 0.6 * kPi * ((r + w / 2) * (r + w / 2) - r * r);
+  const Image& im = raster.draw(OneDot({30.2f, 20.6f}, r, w));
+  CHECK(AlphaMoments(im).sum == Approx(expected).epsilon(0.02));
+  // At the dot's edge the white fill is darkened by the rim; the centre stays white.
+  CHECK((Pixel(im, 30, 20) & 0xffffff) == 0xffffff);
+  CHECK(((Pixel(im, 30 + 4, 20) >> 8) & 0xff) < 0xc0);
+}
+
+TEST_CASE("overlapping translucent dots keep pixels validly premultiplied", "[render]") {
+  DrawList list = ManyDots(3000, 1, 7);
+  list.width = 200;
+  list.height = 120;
+  list.background = {0, 0, 0, 0};
+  for (Dot& d : std::get<DotBatch>(list.items[0]).dots) d.color.a = 0.4f;
+  Rasterizer raster;
+  const Image& im = raster.draw(list);
+  bool valid = true;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const std::uint32_t v = Pixel(im, x, y), a = v >> 24;
+      valid &= ((v >> 16) & 0xff) <= a && ((v >> 8) & 0xff) <= a && (v & 0xff) <= a;
+    }
+  CHECK(valid);
+}
+
+TEST_CASE("drawing is deterministic and frames do not leak into each other", "[render]") {
+  DrawList a = ManyDots(10000, 0.75f, 1), b = ManyDots(500, 0, 2);
+  Text label;
+  label.p = {960, 60};
+  label.utf8 = "cosine-weighted: p(ω) = cos θ / π";
+  label.size = 28;
+  label.anchor = TextAnchor::Center;
+  a.items.push_back(label);
+  b.background = {1, 1, 1, 1};
+  Rasterizer raster;
+  const std::vector<std::uint8_t> first = raster.draw(a).pixels;
+  raster.draw(b);
+  CHECK(raster.draw(a).pixels == first);
+  Rasterizer fresh;
+  CHECK(fresh.draw(a).pixels == first);
+}
+
+TEST_CASE("text renders the seed's math glyphs, anchored on the advance", "[render]") {
+  Rasterizer raster;
+  const auto ink = [&](const std::string& s, TextAnchor anchor = TextAnchor::Left) {
+    DrawList list = Transparent(200, 60);
+    Text t;
+    t.p = {100, 40};
+    t.utf8 = s;
+    t.size = 32;
+    t.anchor = anchor;
+    list.items.push_back(t);
+    const Image& im = raster.draw(list);
+    return std::make_pair(AlphaMoments(im), im.pixels);
+  };
+  // A glyph DejaVu lacks draws the .notdef box; each of these must draw something else.
+  const auto missing = ink("\U0010FFFD").second;
+  for (const char* glyph : {"ω", "θ", "√", "₁", "π", "α"}) {
+    INFO("glyph " << glyph);
+    const auto [m, pixels] = ink(glyph);
+    CHECK(m.sum > 5);
+    CHECK(pixels != missing);
+  }
+  CHECK(ink("E = mc²").second == ink("E = mc²").second);
+  CHECK(ink("centred", TextAnchor::Center).first.x == Approx(100).margin(3));
+  CHECK(ink("right", TextAnchor::Right).first.x < 100);
+  CHECK(ink("left", TextAnchor::Left).first.x > 100);
+  CHECK(ink("bad \xff\xfe utf-8 \x01").first.sum > 5);  // drawn, not a stuck Cairo context
+}
+
+TEST_CASE("WritePng writes a PNG Cairo reads back, and fails loudly", "[render]") {
+  const DrawList list = ManyDots(200, 0.5f, 3);
+  Rasterizer raster;
+  const Image& im = raster.draw(list);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "warpreel_test_render.png").string();
+  WritePng(im, path);
+  cairo_surface_t* back = cairo_image_surface_create_from_png(path.c_str());
+  REQUIRE(cairo_surface_status(back) == CAIRO_STATUS_SUCCESS);
+  CHECK(cairo_image_surface_get_width(back) == 1920);
+  CHECK(cairo_image_surface_get_height(back) == 1080);
+  // Opaque pixels survive the PNG round trip exactly.
+  const unsigned char* data = cairo_image_surface_get_data(back);
+  const int stride = cairo_image_surface_get_stride(back);
+  bool same = true;
+  for (int y = 0; y < 1080; ++y)
+    same &= std::memcmp(data + std::size_t(y) * stride,
+                        im.pixels.data() + std::size_t(y) * im.stride, 4 * 1920) == 0;
+  CHECK(same);
+  cairo_surface_destroy(back);
+  std::filesystem::remove(path);
+  CHECK_THROWS_WITH(WritePng(im, "/nonexistent-dir/x.png"),
+                    Catch::Contains("/nonexistent-dir/x.png"));
+}
+
+TEST_CASE("the SVG has one circle per visible dot and parses as XML", "[render]") {
+  DrawList list = ManyDots(10000, 0.75f, 4);
+  const auto& dots = std::get<DotBatch>(list.items[0]).dots;
+  const auto shown = std::count_if(dots.begin(), dots.end(), [&](const Dot& d) {
+    const float e = d.radius + 0.375f;
+    return d.p.x + e > 0 && d.p.x - e < 1920 && d.p.y + e > 0 && d.p.y - e < 1080;
+  });
+  list.items.push_back(Polyline{{{0, 0}, {10.5f, 3}, {20, 0}}, {1, 0, 0, 0.5f}, 1.5f, false, 4});
+  list.items.push_back(Rect{{5, 5}, {1, 2}, {0, 0, 1, 1}});
+  list.items.push_back(Text{{3, 4}, "a<b && \"c\" 'd' > e \x02 \xc3", 12, {1, 1, 1, 1}});
+  const std::string svg = ToSvg(list);
+  CHECK(XmlProblem(svg) == "");
+  CHECK(Count(svg, "<circle") == std::size_t(shown));
+  CHECK(svg.size() < 1000000);
+  CHECK(svg.find(">a&lt;b &amp;&amp; &quot;c&quot; &apos;d&apos; &gt; e   \xef\xbf\xbd</text>") !=
+        std::string::npos);
+  CHECK(svg.find("<polyline points=\"0,0 10.5,3 20,0\" fill=\"none\" stroke=\"#ff0000\" "
+                 "stroke-opacity=\"0.502\" stroke-width=\"1.5\" stroke-dasharray=\"4\"/>") !=
+        std::string::npos);
+  CHECK(svg.find("<rect x=\"1\" y=\"2\" width=\"4\" height=\"3\" fill=\"#0000ff\"/>") !=
+        std::string::npos);
+}
+
+TEST_CASE("the SVG and the raster agree on a dot's place, size and colour", "[render]") {
+  DrawList list = OneDot({12.5f, 7.25f}, 3);
+  std::get<DotBatch>(list.items[0]).dots[0].color = {0.2f, 0.6f, 1.0f, 1};
+  list.items.push_back(DotBatch{{{{40, 30}, 4, {1, 0, 0, 1}}, {{50, 30}, 4, {1, 0, 0, 1}}}});
+  const std::string svg = ToSvg(list);
+  CHECK(svg.find("<circle cx=\"12.5\" cy=\"7.25\" r=\"3\" fill=\"#3399ff\"/>") !=
+        std::string::npos);
+  CHECK(svg.find("<g fill=\"#ff0000\">\n<circle cx=\"40\" cy=\"30\" r=\"4\"/>") !=
+        std::string::npos);
+  Rasterizer raster;
+  CHECK((Pixel(raster.draw(list), 12, 7) & 0xffffff) == 0x3399ff);
+}
+
+TEST_CASE("ValidUtf8 keeps valid text and replaces what XML or Cairo would reject", "[render]") {
+  CHECK(ValidUtf8("ω θ √ ₁ 😀") == "ω θ √ ₁ 😀");
+  CHECK(ValidUtf8("a\xc0\xaf"
+                  "b") ==
+        "a\xef\xbf\xbd\xef\xbf\xbd"
+        "b");                                                                  // overlong '/'
+  CHECK(ValidUtf8("\xed\xa0\x80") == "\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd");  // a surrogate
+  CHECK(ValidUtf8("tab\there\n") == "tab here ");
+  CHECK(ValidUtf8("\xe2\x82") == "\xef\xbf\xbd\xef\xbf\xbd");  // truncated
+}
+
+TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]") {
+  DotSprites tiny(1);  // over budget after every sprite
+  for (int radius_q : {5, 48, 48, 131})
+    for (int sx : {0, 7, 15}) {
+      const DotSprite& s = tiny.get(radius_q, 12, sx, 15 - sx);
+      const DotSprite fresh = MakeDotSprite(radius_q, 12, sx, 15 - sx);
+      CHECK(s.fill == fresh.fill);
+      CHECK(s.ring == fresh.ring);
+    }
+  CHECK(tiny.bytes() < 200000);
+}
