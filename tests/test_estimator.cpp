@@ -66,7 +66,7 @@ TEST_CASE("the closed-form covariance matches quadrature", "[estimator]") {
   CHECK(spec.gradient.dI() == Approx(2 * Pi<double>));
 }
 
-TEST_CASE("independent samples give an unbiased gradient; shared ones are offset by Cov",
+TEST_CASE("independent samples give an unbiased gradient and shared ones are offset by Cov",
           "[estimator]") {
   EstimatorRun independent = RunEstimator(Gradient(Quantity::GradientIndependent, 4, 40000));
   CHECK(std::abs(independent.mean - independent.truth) < independent.ci99());

@@ -7,7 +7,7 @@
 
 using namespace warpreel;
 
-TEST_CASE("every pattern stays in [0,1) and repeats for the same seed", "[points]") {
+TEST_CASE("every pattern stays in the unit interval and repeats for the same seed", "[points]") {
   for (Pattern p : {Pattern::Grid, Pattern::Jittered, Pattern::Independent, Pattern::Halton, Pattern::Sobol}) {
     PointSet a = GeneratePoints(p, 1000, 4, 7), b = GeneratePoints(p, 1000, 4, 7);
     REQUIRE(a.size() == 1000);

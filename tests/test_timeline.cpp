@@ -35,7 +35,7 @@ TEST_CASE("a panel lasts its first hold and every later transition and hold", "[
   CHECK(FrameCount(0, 30) == 1);
 }
 
-TEST_CASE("holds show one stage; transitions move a to b with eased s", "[anim]") {
+TEST_CASE("holds show one stage and transitions move a to b with eased s", "[anim]") {
   Scene scene = ThreeStages();
   Timeline timeline(scene.panels[0]);
   TimelineState hold = timeline.at(0.5);
