@@ -74,7 +74,7 @@ TEST_CASE("malformed, empty and binary files are refused with a location", "[sce
   CHECK_THAT(ErrorOf("stage = []\n"), Catch::Contains("the stage list is empty"));
 }
 
-TEST_CASE("--set overrides values by their TOML path and gets the same checks", "[scene]") {
+TEST_CASE("overrides by --set follow the TOML path and get the same checks", "[scene]") {
   Scene scene = ParseScene(kTwoStages, "scene.toml", "scene", {"points.count=100", "stage.2.hold=0.5", "view.scale=2"});
   CHECK(scene.count == 100);
   CHECK(scene.panels[0].stages[1].hold == 0.5);
