@@ -17,6 +17,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
   libavcodec libavformat libavutil libswscale libavfilter)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -52,8 +53,17 @@ target_link_libraries(warpreel_engine
 
 file(GLOB WARPREEL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 list(FILTER WARPREEL_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-add_library(warpreel_app STATIC ${WARPREEL_APP_SOURCES})
-target_link_libraries(warpreel_app PUBLIC warpreel_engine CLI11::CLI11)
+# The page of `warpreel serve` is compiled in as well, so it is served from any folder.
+file(GLOB WARPREEL_SERVE_ASSETS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/serve/*)
+set(WARPREEL_ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/serve_assets.cpp)
+add_custom_command(
+  OUTPUT ${WARPREEL_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${WARPREEL_ASSETS_CPP} -DASSETS="${WARPREEL_SERVE_ASSETS}"
+          -P ${CMAKE_SOURCE_DIR}/src/app/embed_assets.cmake
+  DEPENDS ${WARPREEL_SERVE_ASSETS} ${CMAKE_SOURCE_DIR}/src/app/embed_assets.cmake
+  COMMENT "Embedding the page of warpreel serve")
+add_library(warpreel_app STATIC ${WARPREEL_APP_SOURCES} ${WARPREEL_ASSETS_CPP})
+target_link_libraries(warpreel_app PUBLIC warpreel_engine CLI11::CLI11 PkgConfig::HTTPLIB)
 add_executable(warpreel src/app/main.cpp)
 target_link_libraries(warpreel PRIVATE warpreel_app)
 
@@ -69,3 +79,14 @@ target_compile_definitions(warpreel_tests PRIVATE
   WARPREEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(warpreel_tests warpreel)
 catch_discover_tests(warpreel_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES TIMEOUT 240)
+
+# `warpreel serve` driven in headless Chromium; exit 77 (skipped) without chromium or playwright-core
+find_program(WARPREEL_NODE node)
+if(WARPREEL_NODE)
+  add_test(NAME serve_browser
+    COMMAND ${WARPREEL_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/serve.spec.mjs $<TARGET_FILE:warpreel>
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+else()
+  add_test(NAME serve_browser COMMAND sh -c "echo 'skipped: node is not installed'; exit 77")
+endif()
+set_tests_properties(serve_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)

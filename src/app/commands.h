@@ -12,6 +12,7 @@ void AddRenderCommand(CLI::App& root, CommandRun& run);
 void AddStageCommand(CLI::App& root, CommandRun& run);
 void AddCheckCommand(CLI::App& root, CommandRun& run);
 void AddListCommand(CLI::App& root, CommandRun& run);
+void AddServeCommand(CLI::App& root, CommandRun& run);
 void AddJoinCommand(CLI::App& root, CommandRun& run);
 
 }  // namespace warpreel

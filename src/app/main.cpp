@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   AddStageCommand(app, run);
   AddCheckCommand(app, run);
   AddListCommand(app, run);
+  AddServeCommand(app, run);
   AddJoinCommand(app, run);
   try {
     app.parse(argc, argv);
