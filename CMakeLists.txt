@@ -90,3 +90,26 @@ else()
   add_test(NAME serve_browser COMMAND sh -c "echo 'skipped: node is not installed'; exit 77")
 endif()
 set_tests_properties(serve_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+
+if(WARPREEL_FUZZ)
+  # libFuzzer targets for the scene loader and the --set parser. They are built from the sources
+  # a scene needs (no libav, no Cairo) with toml++ compiled in rather than linked, so that its
+  # parser is instrumented too; ASan and UBSan turn a bad read or an overflow into a crash.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WARPREEL_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  file(GLOB WARPREEL_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS
+    src/math/*.cpp src/warps/*.cpp src/scene/*.cpp src/anim/*.cpp src/stats/*.cpp)
+  set(WARPREEL_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_library(warpreel_fuzz_core STATIC ${WARPREEL_FUZZ_CORE_SOURCES} ${WARPREEL_BUILTIN_CPP})
+  target_include_directories(warpreel_fuzz_core PUBLIC src)
+  target_compile_definitions(warpreel_fuzz_core PUBLIC TOML_HEADER_ONLY=1)
+  target_compile_options(warpreel_fuzz_core PUBLIC ${WARPREEL_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
+  target_link_libraries(warpreel_fuzz_core PUBLIC glm::glm fmt::fmt Boost::headers Threads::Threads)
+  foreach(fuzz_target fuzz_scene fuzz_set)
+    add_executable(${fuzz_target} tests/fuzz/${fuzz_target}.cpp)
+    target_include_directories(${fuzz_target} PRIVATE tests)
+    target_link_libraries(${fuzz_target} PRIVATE warpreel_fuzz_core)
+    target_link_options(${fuzz_target} PRIVATE ${WARPREEL_FUZZ_FLAGS} -fsanitize=fuzzer)
+  endforeach()
+endif()

@@ -15,6 +15,7 @@ struct SceneOptions {
   std::vector<std::string> sets;
   long count = 0;  ///< 0: the scene's own
   long seed = -1;  ///< -1: the scene's own
+  bool allow_huge = false;  ///< --allow-huge: lift the limits on points, memory and render time
 };
 
 struct FrameOptions {
@@ -34,5 +35,12 @@ struct FrameSize {
 };
 /// The preset's size and fps with --size/--fps applied; throws UserError on bad values.
 FrameSize ResolveFrameSize(const FrameOptions& options);
+
+/// Bytes a render holds at once: the uniforms, every stage's samples, and per worker thread the
+/// dots of a frame being composed and the frames waiting for the encoder.
+double EstimateMemory(const Scene& scene, const FrameSize& size, int threads);
+/// Refuses, naming the estimate, a render that would need more memory than is sane, unless
+/// allow_huge.
+void CheckMemory(const Scene& scene, const FrameSize& size, int threads, bool allow_huge);
 
 }  // namespace warpreel

@@ -1,12 +1,16 @@
 #include "app/output.h"
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include "math/error.h"
@@ -16,7 +20,35 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-extern "C" void OnSignal(int) { g_interrupted.store(true); }
+// The temporaries alive now, so that a second Ctrl-C, which ends the process at once instead of
+// waiting for the frames in flight, still removes them. Plain pointers: the handler may only
+// read atomics and call unlink.
+constexpr int kMaxTemps = 256;
+std::atomic<const char*> g_temps[kMaxTemps];
+
+void Register(const char* temp) {
+  for (auto& slot : g_temps) {
+    const char* empty = nullptr;
+    if (slot.compare_exchange_strong(empty, temp)) return;
+  }
+}
+
+void Unregister(const char* temp) {
+  for (auto& slot : g_temps) {
+    const char* mine = temp;
+    if (slot.compare_exchange_strong(mine, nullptr)) return;
+  }
+}
+
+extern "C" void OnSignal(int) {
+  if (!g_interrupted.exchange(true)) return;
+  for (auto& slot : g_temps)
+    if (const char* temp = slot.load()) ::unlink(temp);
+  ::_exit(1);
+}
+
+// Refused up front rather than after minutes of rendering: a video needs more than this.
+constexpr unsigned long long kMinFreeBytes = 64 << 10;
 
 std::string TempNameFor(const std::filesystem::path& path) {
   static std::atomic<int> counter{0};
@@ -36,15 +68,45 @@ void CheckFolder(const std::filesystem::path& path) {
     throw UserError(fmt::format("{}: is a folder; give a file name such as {}/out.mp4", path.string(), path.string()));
 }
 
+void CheckFreeSpace(const std::filesystem::path& path) {
+  std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  struct statvfs disk {};
+  if (::statvfs(dir.c_str(), &disk) != 0) return;
+  unsigned long long free = static_cast<unsigned long long>(disk.f_bavail) * disk.f_frsize;
+  if (free < kMinFreeBytes)
+    throw UserError(fmt::format("{}: the disk of {} is full ({} kB free)", path.string(), dir.string(), free >> 10));
+}
+
 }  // namespace
 
 TempOutput::TempOutput(std::string path) : path_(std::move(path)) {
   CheckFolder(path_);
-  temp_ = TempNameFor(path_);
+  // Creating the temporary now finds what access() cannot see (a read-only disk, and folders
+  // root may not write either) before any frame is rendered; a stale one of a dead run with
+  // our pid is skipped, never overwritten
+  int fd = -1;
+  for (int attempt = 0; fd < 0 && attempt < 100; ++attempt) {
+    temp_ = TempNameFor(path_);
+    fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0)
+    throw UserError(fmt::format("{}: cannot write into the folder {}: {}", path_,
+                                std::filesystem::path(temp_).parent_path().string(), std::strerror(errno)));
+  ::close(fd);
+  Register(temp_.c_str());
+  try {
+    CheckFreeSpace(path_);
+  } catch (...) {
+    std::remove(temp_.c_str());
+    Unregister(temp_.c_str());
+    throw;
+  }
 }
 
 TempOutput::~TempOutput() {
   if (!committed_) std::remove(temp_.c_str());
+  Unregister(temp_.c_str());
 }
 
 void TempOutput::Commit() {
@@ -60,6 +122,8 @@ void InstallInterruptHandlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A closed pipe (-o - | head) is a write error with a message and exit 1, not a silent death
+  std::signal(SIGPIPE, SIG_IGN);
 }
 
 bool Interrupted() { return g_interrupted.load(); }
@@ -68,14 +132,16 @@ void ThrowIfInterrupted() {
   if (Interrupted()) throw UserError("interrupted; no output was written");
 }
 
+void TempOutput::Write(const std::string& bytes) const {
+  std::ofstream f(temp_, std::ios::binary);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  f.close();
+  if (!f) throw UserError(fmt::format("{}: write failed (is the disk full?)", path_));
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   TempOutput out(path);
-  {
-    std::ofstream f(out.temp_path(), std::ios::binary);
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.close();
-    if (!f) throw UserError(fmt::format("{}: write failed (is the disk full?)", path));
-  }
+  out.Write(bytes);
   out.Commit();
 }
 

@@ -15,6 +15,8 @@ class TempOutput {
   TempOutput& operator=(const TempOutput&) = delete;
   const std::string& temp_path() const { return temp_; }
   const std::string& path() const { return path_; }
+  /// Writes bytes to the temporary; a failure names the real path.
+  void Write(const std::string& bytes) const;
   /// Renames the temporary into place.
   void Commit();
 

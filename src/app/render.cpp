@@ -1,4 +1,6 @@
 // warpreel render: a scene to MP4, WebM, GIF, y4m, and per-frame PNG or SVG.
+#include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -28,11 +30,49 @@ struct RenderOptions {
   bool yuv444 = false;
   int threads = 0;
   bool quiet = false;
-  bool allow_huge = false;
 };
 
-// Beyond this many pixels a render takes hours; refused unless --allow-huge.
-constexpr double kHugePixels = 3e11;
+// One core's speed, measured on the CI machine: about 1e7 pixels/s through the raster and x264,
+// and 3e5 dots/s through compose and raster. Beyond kHugeSeconds of one core's work a render
+// takes hours; it is refused unless --allow-huge.
+constexpr double kSecondsPerPixel = 1.2e-7, kSecondsPerDot = 4e-6;
+constexpr double kHugeSeconds = 3e4;
+// Frame numbers are ints: a scene this long is a mistake in any case.
+constexpr double kMaxFrames = 1e8;
+
+int TotalFrames(const Scene& scene, int fps) {
+  double seconds = SceneDuration(scene);
+  if (seconds * fps > kMaxFrames)
+    throw UserError(fmt::format("the scene lasts {:.0f} s, {:.3g} frames at {} fps: more than any video should have",
+                                seconds, seconds * fps, fps));
+  return FrameCount(seconds, fps);
+}
+
+// An encoder's message names the temporary it writes, which the user never sees: "writing the
+// header of TEMP: No space left on device" becomes "OUT: writing the header: No space left on device".
+std::string EncodeMessage(const EncodeError& e, const std::string& temp, const std::string& output) {
+  std::string m = e.message;
+  if (!temp.empty())
+    for (const char* lead : {" of ", " to ", " for ", " "})
+      for (std::size_t at; (at = m.find(lead + temp)) != std::string::npos;) m.erase(at, std::strlen(lead) + temp.size());
+  return fmt::format("{}: {}", output, m);
+}
+
+// Frames A:B, either end optional, into first and last; an empty string, or what is wrong.
+std::string ParseFrames(const std::string& text, int& first, int& last) {
+  auto colon = text.find(':');
+  if (colon == std::string::npos) return fmt::format("{}: expected A:B, e.g. --frames 0:120", text);
+  auto number = [&](std::size_t from, std::size_t to, int& n) {
+    if (from == to) return true;
+    auto [end, error] = std::from_chars(text.data() + from, text.data() + to, n);
+    return error == std::errc() && end == text.data() + to && n >= 0;
+  };
+  if (!number(0, colon, first) || !number(colon + 1, text.size(), last))
+    return fmt::format("{}: A and B must be frame numbers, counted from 0", text);
+  if (colon > 0 && colon + 1 < text.size() && first >= last)
+    return fmt::format("{}: A:B renders frames A to B-1, so A must be less than B", text);
+  return {};
+}
 
 void PrepareFolder(const std::string& dir, const char* flag) {
   std::error_code ec;
@@ -44,7 +84,7 @@ void PrepareFolder(const std::string& dir, const char* flag) {
 int Run(const RenderOptions& o) {
   Scene scene = LoadSceneFromOptions(o.scene);
   FrameSize size = ResolveFrameSize(o.frame);
-  int total = FrameCount(SceneDuration(scene), size.fps);
+  int total = TotalFrames(scene, size.fps);
 
   bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
   std::string output = o.output.empty() ? scene.name + ".mp4" : o.output;
@@ -57,33 +97,28 @@ int Run(const RenderOptions& o) {
     // 60 fps becomes 50 unless --fps asks otherwise
     if (*format == VideoFormat::Gif && o.frame.fps == 0 && size.fps > 50) {
       size.fps = 50;
-      total = FrameCount(SceneDuration(scene), size.fps);
+      total = TotalFrames(scene, size.fps);
     }
     if (*format != VideoFormat::Gif && (size.width % 2 || size.height % 2))
       throw UserError(fmt::format("--size {}x{}: {} needs an even width and height (yuv420p)", size.width, size.height,
                                   VideoFormatName(*format)));
   }
   int first = 0, last = total;
-  // Frames A:B, either end optional
   if (!o.frames.empty()) {
-    auto colon = o.frames.find(':');
-    if (colon == std::string::npos) throw UserError(fmt::format("--frames {}: expected A:B, e.g. --frames 0:120", o.frames));
-    try {
-      std::string a = o.frames.substr(0, colon), b = o.frames.substr(colon + 1);
-      std::size_t used = 0;
-      if (!a.empty() && (first = std::stoi(a, &used), used != a.size())) throw std::invalid_argument(a);
-      if (!b.empty() && (last = std::stoi(b, &used), used != b.size())) throw std::invalid_argument(b);
-    } catch (const std::exception&) {
-      throw UserError(fmt::format("--frames {}: A and B must be frame numbers", o.frames));
-    }
+    if (std::string problem = ParseFrames(o.frames, first, last); !problem.empty())
+      throw UserError(fmt::format("--frames {}", problem));
     if (first < 0 || last > total || first >= last)
       throw UserError(fmt::format("--frames {}: the scene has frames 0:{} at {} fps", o.frames, total, size.fps));
   }
 
-  double pixels = static_cast<double>(last - first) * size.width * size.height;
-  if (pixels > kHugePixels && !o.allow_huge)
-    throw UserError(fmt::format("{} frames of {}x{} is {:.0f} gigapixels, hours of rendering; pass --allow-huge to insist",
-                                last - first, size.width, size.height, pixels / 1e9));
+  double work = (last - first) * (kSecondsPerPixel * size.width * size.height + kSecondsPerDot * scene.count);
+  if (work > kHugeSeconds && !o.scene.allow_huge)
+    throw UserError(fmt::format("{} frames of {}x{} with {} points are about {:.0f} hours of one core's work; pass "
+                                "--allow-huge to insist",
+                                last - first, size.width, size.height, scene.count, work / 3600));
+  unsigned hw = std::thread::hardware_concurrency();
+  int threads = o.threads > 0 ? o.threads : static_cast<int>(hw ? std::min(hw, 8u) : 2u);
+  CheckMemory(scene, size, threads, o.scene.allow_huge);
   if (!o.svg_dir.empty()) PrepareFolder(o.svg_dir, "--svg-frames");
   if (!o.png_dir.empty()) PrepareFolder(o.png_dir, "--png-frames");
 
@@ -96,8 +131,7 @@ int Run(const RenderOptions& o) {
   job.scene = &scene;
   job.width = size.width, job.height = size.height, job.fps = size.fps;
   job.first = first, job.last = last;
-  unsigned hw = std::thread::hardware_concurrency();
-  job.threads = o.threads > 0 ? o.threads : static_cast<int>(hw ? std::min(hw, 8u) : 2u);
+  job.threads = threads;
   job.format = format;
   job.video_path = to_stdout ? "-" : temp ? temp->temp_path() : "";
   job.encode.crf = o.crf;
@@ -106,7 +140,14 @@ int Run(const RenderOptions& o) {
   job.encode.gif_dither = o.dither;
   job.png_dir = o.png_dir, job.svg_dir = o.svg_dir;
   job.progress = ProgressWanted(o.quiet);
-  RenderStats stats = RunRender(job);
+  RenderStats stats;
+  try {
+    stats = RunRender(job);
+  } catch (const EncodeError& e) {
+    throw UserError(EncodeMessage(e, temp ? temp->temp_path() : std::string(), output));
+  } catch (const std::bad_alloc&) {
+    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(scene, size, threads) / 1e9));
+  }
   if (temp) temp->Commit();
 
   std::string what = frames_only ? (o.png_dir.empty() ? o.svg_dir : o.png_dir) + "/" : output;
@@ -124,7 +165,14 @@ void AddRenderCommand(CLI::App& root, CommandRun& run) {
   AddSceneOptions(*cmd, o->scene, false);
   AddFrameOptions(*cmd, o->frame, "final");
   cmd->add_option("-o,--output", o->output, "output file: .mp4, .webm, .gif, .y4m, or - for y4m on stdout (default <scene>.mp4)");
-  cmd->add_option("--frames", o->frames, "render frames A..B-1 only (split a long render across machines)")->type_name("A:B");
+  cmd->add_option("--frames", o->frames, "render frames A..B-1 only (split a long render across machines)")
+      ->type_name("A:B")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            int first = 0, last = 1;
+            return ParseFrames(text, first, last);
+          },
+          "A:B"));
   cmd->add_option("--svg-frames", o->svg_dir, "also write every frame as SVG into DIR")->type_name("DIR");
   cmd->add_option("--png-frames", o->png_dir, "also write every frame as PNG into DIR")->type_name("DIR");
   cmd->add_option("--crf", o->crf, "quality: lower is better and larger (H.264 default 23, VP9 32)")->check(CLI::Range(0, 63));
@@ -138,7 +186,6 @@ void AddRenderCommand(CLI::App& root, CommandRun& run) {
   cmd->add_option("--threads", o->threads, "render threads (default: the number of cores); output is identical for any value")
       ->check(CLI::Range(1, 64));
   cmd->add_flag("--quiet", o->quiet, "no progress bar (the one-line summary is still printed)");
-  cmd->add_flag("--allow-huge", o->allow_huge, "render even when the estimate says it will take hours");
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 

@@ -1,5 +1,6 @@
 // warpreel stage: one stage as a still (PNG or SVG) and its points as CSV.
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -64,6 +65,30 @@ std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::ve
   return csv;
 }
 
+// Draws stage k of the scene's only panel into still, and its points into csv when given.
+void Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext, TempOutput& still, TempOutput* csv) {
+  const Stage& stage = single.panels[0].stages[k];
+  StageCache cache(single);
+  Composer composer(cache, size.width, size.height);
+  DrawList list = composer.still(0, k);
+  if (ext == ".svg") {
+    still.Write(ToSvg(list));
+  } else {
+    Rasterizer rasterizer;
+    WritePng(rasterizer.draw(list), still.temp_path());
+  }
+  if (csv) {
+    // The CSV holds the stage's samples at its final parameters, in the warp's own domain
+    const std::vector<Vec3>& x = cache.samples(0, k);
+    std::vector<Vec3> live;
+    if (!stage.tracks.empty()) {
+      double span = (k == 0 ? 0.0 : stage.transition) + stage.hold;
+      live = SampleStage(stage, ParamsAt(stage, span), cache.points());
+    }
+    csv->Write(PointsCsv(cache, stage, live.empty() ? x : live));
+  }
+}
+
 int Run(const StageOptions& o) {
   Scene scene = LoadSceneFromOptions(o.scene);
   if (o.panel < 1 || o.panel > static_cast<int>(scene.panels.size()))
@@ -78,31 +103,24 @@ int Run(const StageOptions& o) {
   std::string ext = std::filesystem::path(output).extension().string();
   if (ext != ".png" && ext != ".svg") throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
   if (o.histogram) throw UserError("--histogram is not available yet");
+  CheckMemory(single, size, 1, o.scene.allow_huge);
 
-  StageCache cache(single);
-  Composer composer(cache, size.width, size.height);
-  DrawList list = composer.still(0, k);
-  if (ext == ".svg") {
-    WriteFileAtomically(output, ToSvg(list));
-  } else {
-    Rasterizer rasterizer;
-    TempOutput png(output);
-    WritePng(rasterizer.draw(list), png.temp_path());
-    png.Commit();
+  // Both outputs are checked before drawing and appear together, or neither does
+  InstallInterruptHandlers();
+  TempOutput still(output);
+  std::optional<TempOutput> csv;
+  if (!o.points.empty()) csv.emplace(o.points);
+  try {
+    Draw(single, k, size, ext, still, csv ? &*csv : nullptr);
+  } catch (const std::bad_alloc&) {
+    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(single, size, 1) / 1e9));
   }
-  std::string also;
-  if (!o.points.empty()) {
-    // The CSV holds the stage's samples at its final parameters, in the warp's own domain
-    const std::vector<Vec3>& x = cache.samples(0, k);
-    std::vector<Vec3> live;
-    if (!stage.tracks.empty()) {
-      double span = (k == 0 ? 0.0 : stage.transition) + stage.hold;
-      live = SampleStage(stage, ParamsAt(stage, span), cache.points());
-    }
-    WriteFileAtomically(o.points, PointsCsv(cache, stage, live.empty() ? x : live));
-    also = fmt::format(" and {} ({} points)", o.points, cache.points().size());
-  }
-  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), size.width, size.height, also);
+  ThrowIfInterrupted();
+  still.Commit();
+  if (csv) csv->Commit();
+  std::string also = csv ? fmt::format(" and {} ({} points)", o.points, single.count) : "";
+  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), size.width, size.height,
+             also);
   return 0;
 }
 

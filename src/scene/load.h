@@ -9,17 +9,20 @@
 namespace warpreel {
 
 /// Loads SCENE as the command line gives it: a path to a .toml file or a built-in scene's name.
-/// Each of `sets` is KEY=VALUE, applied to the TOML before validation.
-Scene LoadScene(std::string_view path_or_name, const std::vector<std::string>& sets = {});
+/// Each of `sets` is KEY=VALUE, applied to the TOML before validation. allow_huge lifts the
+/// limit on the point count (--allow-huge).
+Scene LoadScene(std::string_view path_or_name, const std::vector<std::string>& sets = {}, bool allow_huge = false);
 
 /// Parses scene text; source names it in messages, name becomes Scene::name.
 Scene ParseScene(std::string_view text, const std::string& source, const std::string& name,
-                 const std::vector<std::string>& sets = {});
+                 const std::vector<std::string>& sets = {}, bool allow_huge = false);
 
 /// The names of the built-in scenes.
 std::vector<std::string> BuiltinSceneNames();
 
 /// The largest point count a scene may ask for without --allow-huge.
 inline constexpr long kMaxPointCount = 4'000'000;
+/// The largest with it: point ids are ints.
+inline constexpr long kMaxHugePointCount = 1L << 30;
 
 }  // namespace warpreel

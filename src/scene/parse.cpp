@@ -5,6 +5,7 @@
 #include "math/names.h"
 #include "scene/load.h"
 #include "scene/toml_nodes.h"
+#include "warps/adapter.h"
 
 namespace warpreel {
 namespace {
@@ -18,6 +19,8 @@ constexpr std::string_view kViewKeys[] = {"elevation", "azimuth", "orbit", "scal
 constexpr std::string_view kHighlightKeys[] = {"ids", "row", "column", "radius_scale", "dim_others"};
 constexpr std::string_view kTrackKeys[] = {"keys", "ease"};
 constexpr std::string_view kEasings[] = {"linear", "smooth", "cubic"};
+// A blog animation has a handful of stages; thousands would only make each frame slow to find.
+constexpr std::size_t kMaxStages = 1000;
 
 std::vector<std::string_view> WarpNames() {
   std::vector<std::string_view> names;
@@ -115,26 +118,39 @@ Stage StageAt(const toml::node& node) {
       }
     }
   }
-  // Every value a parameter takes, fixed or keyframed, must be valid for the warp
+  // Every value a parameter takes, fixed or keyframed, must be valid for the warp: each range at
+  // the value that breaks it, then what involves several parameters (a degenerate triangle)
   auto check = [&](const WarpParams& params, const toml::source_region& at) {
     if (std::string problem = stage.warp->validate(params); !problem.empty())
       FailAt(at, "{}: {}", name, problem);
   };
-  check(stage.params, t.source());
-  for (const ParamTrack& track : stage.tracks)
-    for (const Keyframe& k : track.keys) {
+  for (const ParamSpec& spec : stage.warp->params())
+    if (const toml::node* given = t.get(spec.name); given && !given->is_table())
+      if (std::string problem = ValidateParamRanges({&spec, 1}, stage.params); !problem.empty())
+        FailAt(given->source(), "{}: {}", name, problem);
+  for (const ParamTrack& track : stage.tracks) {
+    const toml::array& keys = *t.get(track.name)->as_table()->get("keys")->as_array();
+    for (std::size_t i = 0; i < track.keys.size(); ++i) {
       WarpParams p = stage.params;
-      *p.Scalar(track.name) = k.value;
-      check(p, t.get(track.name)->source());
+      *p.Scalar(track.name) = track.keys[i].value;
+      check(p, keys[i].as_array()->get(1)->source());
     }
+  }
+  check(stage.params, t.source());
   return stage;
 }
 
 std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& owner) {
   std::vector<Stage> stages;
   const toml::array& list = ArrayAt(node, "stage");
+  if (list.size() > kMaxStages) FailAt(owner, "{} stages are more than the {} a scene may have", list.size(), kMaxStages);
   for (const toml::node& s : list) stages.push_back(StageAt(s));
   if (stages.empty()) FailAt(owner, "the stage list is empty; add at least one [[stage]] with a warp");
+  double length = stages[0].hold;
+  for (std::size_t i = 1; i < stages.size(); ++i) length += stages[i].transition + stages[i].hold;
+  if (length == 0 && stages.size() > 1)
+    FailAt(owner, "every hold and transition is 0, so only the last of the {} stages would be seen; give one a hold",
+           stages.size());
   // Keyframe times count from the start of the stage's transition (its hold, for the first)
   for (std::size_t i = 0; i < stages.size(); ++i) {
     double span = (i == 0 ? 0.0 : stages[i].transition) + stages[i].hold;
@@ -147,7 +163,7 @@ std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& o
   return stages;
 }
 
-void ReadPoints(const toml::table& t, Scene& scene) {
+void ReadPoints(const toml::table& t, Scene& scene, long max_count) {
   for (auto&& [k, v] : t) {
     RejectUnknownKey(k, v, kPointKeys, "[points]");
     std::string_view key = k.str();
@@ -160,9 +176,9 @@ void ReadPoints(const toml::table& t, Scene& scene) {
     } else if (key == "count") {
       long n = IntegerAt(v, key);
       if (n <= 0) FailAt(v.source(), "count must be at least 1, not {}", n);
-      if (n > kMaxPointCount)
-        FailAt(v.source(), "count = {} is more than {} points (about {} MB per stage)", n, kMaxPointCount,
-               n * 24 / 1'000'000);
+      if (n > max_count)
+        FailAt(v.source(), "count = {} is more than {} points (about {:.0f} MB per stage){}", n, max_count,
+               static_cast<double>(n) * 24 / 1e6, max_count < kMaxHugePointCount ? "; pass --allow-huge to insist" : "");
       scene.count = static_cast<int>(n);
     } else if (key == "seed") {
       long s = IntegerAt(v, key);
@@ -179,8 +195,8 @@ void ReadPoints(const toml::table& t, Scene& scene) {
           u[i] = x;
         }
         scene.explicit_u.push_back(u);
-        if (scene.explicit_u.size() > static_cast<std::size_t>(kMaxPointCount))
-          FailAt(row.source(), "more than {} explicit points", kMaxPointCount);
+        if (scene.explicit_u.size() > static_cast<std::size_t>(max_count))
+          FailAt(row.source(), "more than {} explicit points", max_count);
       }
     }
   }
@@ -196,7 +212,8 @@ void ReadView(const toml::table& t, View& view) {
   for (auto&& [k, v] : t) {
     RejectUnknownKey(k, v, kViewKeys, "[view]");
     std::string_view key = k.str();
-    auto in_range = [&](double lo, double hi) {
+    // clang before 16 cannot capture a structured binding
+    auto in_range = [&, &v = v](double lo, double hi) {
       double x = NumberAt(v, key);
       if (x < lo || x > hi) FailAt(v.source(), "{} must lie in [{}, {}], not {}", key, lo, hi, x);
       return x;
@@ -245,13 +262,13 @@ void ReadHighlight(const toml::table& t, Scene& scene) {
 
 Panel ChartPanelAt(const toml::table& t);
 
-Scene SceneFromTable(const toml::table& root, const std::string& source, const std::string& name) {
+Scene SceneFromTable(const toml::table& root, const std::string& source, const std::string& name, bool allow_huge) {
   Scene scene;
   scene.name = name;
   scene.source = source;
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
   if (const toml::node* title = root.get("title")) scene.title = StringAt(*title, "title");
-  if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene);
+  if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   const toml::node* stages = root.get("stage");
   const toml::node* panels = root.get("panel");

@@ -44,7 +44,7 @@ Panel ChartPanelAt(const toml::table& t) {
   for (auto&& [k, v] : t) {
     RejectUnknownKey(k, v, allowed, "a histogram panel");
     std::string_view key = k.str();
-    auto positive = [&](long limit) {
+    auto positive = [&, &v = v](long limit) {  // clang before 16 cannot capture a binding
       long n = IntegerAt(v, key);
       if (n < 1 || n > limit) FailAt(v.source(), "{} must lie in [1, {}], not {}", key, limit, n);
       return static_cast<int>(n);

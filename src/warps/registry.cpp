@@ -1,4 +1,5 @@
 // Maps warp names to warps. Each family header's warps are listed once here, in table order.
+#include <tuple>
 #include <vector>
 
 #include "warps/adapter.h"
@@ -15,7 +16,9 @@ namespace {
 
 template <typename... W>
 std::vector<const Warp*> Instances() {
-  return {new WarpOf<W>()...};  // owned for the life of the program
+  // Static objects, not new: they live as long as the program and LeakSanitizer sees no leak
+  static const std::tuple<WarpOf<W>...> warps;
+  return {&std::get<WarpOf<W>>(warps)...};
 }
 
 const std::vector<const Warp*>& Registry() {

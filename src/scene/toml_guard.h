@@ -1,0 +1,14 @@
+#pragma once
+// Screens scene text for what toml++ 3.3 (Debian bookworm's) cannot parse safely.
+#include <string>
+#include <string_view>
+
+namespace warpreel {
+
+/// Throws UserError at "source:line:col" for a non-ASCII character outside strings and comments, or
+/// right after a line-ending backslash in a """ string. TOML rejects both anyway, but toml++ 3.3
+/// reaches __builtin_unreachable while classifying such a character as whitespace (toml++ issues
+/// #190 and #295): undefined behaviour on input a user can type, such as `label = θ`.
+void RejectUnsafeToml(std::string_view text, const std::string& source);
+
+}  // namespace warpreel
