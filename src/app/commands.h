@@ -13,6 +13,7 @@ void AddStageCommand(CLI::App& root, CommandRun& run);
 void AddCheckCommand(CLI::App& root, CommandRun& run);
 void AddListCommand(CLI::App& root, CommandRun& run);
 void AddServeCommand(CLI::App& root, CommandRun& run);
+void AddBenchCommand(CLI::App& root, CommandRun& run);
 void AddJoinCommand(CLI::App& root, CommandRun& run);
 
 }  // namespace warpreel

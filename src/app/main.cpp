@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   AddCheckCommand(app, run);
   AddListCommand(app, run);
   AddServeCommand(app, run);
+  AddBenchCommand(app, run);
   AddJoinCommand(app, run);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,93 @@
+// Whole processes timed from the bench: wall time and peak memory of a child, and where the
+// files of tests/bench are.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "app/bench.h"
+
+extern char** environ;
+
+namespace warpreel::bench {
+
+namespace {
+
+/// The peak resident set of a live process (VmHWM), in MB; 0 once it is gone.
+double PeakMb(pid_t pid) {
+  std::ifstream in(fmt::format("/proc/{}/status", pid));
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024;
+  return 0;
+}
+
+}  // namespace
+
+// wait4's ru_maxrss would report this process's own peak: posix_spawn's vfork child carries
+// our address space's high-water mark into exec.
+Timed RunTimed(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
+  Timed t;
+  auto start = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, args[0], &files, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (spawned != 0) return t;
+  int status = 0;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0) return t;
+    t.peak_mb = std::max(t.peak_mb, PeakMb(pid));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  t.seconds = SecondsSince(start);
+  t.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return t;
+}
+
+Timed MedianRun(int runs, const std::vector<std::string>& argv) {
+  std::vector<Timed> all;
+  for (int i = 0; i < runs; ++i) {
+    all.push_back(RunTimed(argv));
+    if (!all.back().ok) return all.back();
+  }
+  std::sort(all.begin(), all.end(),
+            [](const Timed& a, const Timed& b) { return a.seconds < b.seconds; });
+  return all[all.size() / 2];
+}
+
+bool Succeeds(const std::vector<std::string>& argv) {
+  return RunTimed(argv).ok;
+}
+
+std::string FindBenchFile(const std::string& name) {
+  std::error_code ec;
+  std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  for (std::filesystem::path dir :
+       {std::filesystem::path("tests/bench"), exe.parent_path() / "../tests/bench",
+        exe.parent_path() / "../../tests/bench"})
+    if (std::filesystem::exists(dir / name, ec))
+      return std::filesystem::canonical(dir / name, ec).string();
+  return "";
+}
+
+std::string SelfPath() {
+  std::error_code ec;
+  return std::filesystem::read_symlink("/proc/self/exe", ec).string();
+}
+
+}  // namespace warpreel::bench
