@@ -23,7 +23,6 @@ struct StageOptions {
   int panel = 1;
   std::string output;
   std::string points;
-  bool histogram = false;
 };
 
 int StageIndex(const Panel& panel, const std::string& which) {
@@ -102,7 +101,6 @@ int Run(const StageOptions& o) {
   std::string output = o.output.empty() ? fmt::format("{}_stage{}.png", scene.name, k + 1) : o.output;
   std::string ext = std::filesystem::path(output).extension().string();
   if (ext != ".png" && ext != ".svg") throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
-  if (o.histogram) throw UserError("--histogram is not available yet");
   CheckMemory(single, size, 1, o.scene.allow_huge);
 
   // Both outputs are checked before drawing and appear together, or neither does
@@ -135,7 +133,6 @@ void AddStageCommand(CLI::App& root, CommandRun& run) {
   cmd->add_option("--panel", o->panel, "panel number (from 1) for scenes with panels")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "the still: .png or .svg (default <scene>_stage<K>.png)");
   cmd->add_option("--points", o->points, "write the stage's points as CSV: id,u1,u2[,u3,u4],x,y[,z]")->type_name("OUT.csv");
-  cmd->add_flag("--histogram", o->histogram, "draw the sample histogram beside the integrated pdf");
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 
