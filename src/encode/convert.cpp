@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 
 extern "C" {
-#include <libavutil/buffer.h>
 #include <libavutil/opt.h>
 }
 
@@ -53,17 +52,11 @@ class YuvConverter final : public FrameConverter {
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     av::Check(sws_setColorspaceDetails(s, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16),
               "setting the BT.709 colour matrix");
-    // The layout av_frame_get_buffer picks, so that pooled frames are laid out exactly alike.
-    layout_ = av::AllocFrame(width, height, format);
-    // Zeroed buffers: swscale writes only the picture, and x264 reads some of the row padding
-    // beyond it, so the padding must hold the same bytes on every run (zero, and it stays zero).
-    if (!layout_->buf[1])
-      pool_.reset(av_buffer_pool_init(layout_->buf[0]->size, av_buffer_allocz));
   }
 
   PreparedFrame convert(const FrameView& frame) override {
     CheckFrame(frame, width_, height_);
-    av::FramePtr out = pool_ ? PooledFrame() : av::AllocFrame(width_, height_, format_);
+    av::FramePtr out = av::AllocFrame(width_, height_, format_);
     const std::uint8_t* src[] = {frame.data};
     const int stride[] = {frame.stride};
     av::Check(sws_scale(sws_.get(), src, stride, 0, height_, out->data, out->linesize),
@@ -72,36 +65,9 @@ class YuvConverter final : public FrameConverter {
   }
 
  private:
-  struct PoolDeleter {
-    // Frees the pool once the last of its buffers comes back, whichever thread drops it.
-    void operator()(AVBufferPool* pool) const { av_buffer_pool_uninit(&pool); }
-  };
-
-  /// A frame on a buffer from the pool. A fresh 3 MB buffer per 1080p frame would be fresh
-  /// pages every time (glibc hands large freed blocks back to the kernel, which zeroes them on
-  /// the next fault): a few ms per frame. The encoder drops the frame once it has copied it, and
-  /// the buffer returns here.
-  av::FramePtr PooledFrame() {
-    av::FramePtr out(av_frame_alloc());
-    if (!out) throw EncodeError("out of memory allocating a video frame");
-    out->buf[0] = av_buffer_pool_get(pool_.get());
-    if (!out->buf[0]) throw EncodeError("out of memory allocating a video frame");
-    out->width = width_;
-    out->height = height_;
-    out->format = format_;
-    for (int p = 0; p < AV_NUM_DATA_POINTERS && layout_->data[p]; ++p) {
-      out->data[p] = out->buf[0]->data + (layout_->data[p] - layout_->buf[0]->data);
-      out->linesize[p] = layout_->linesize[p];
-    }
-    out->extended_data = out->data;
-    return out;
-  }
-
   int width_, height_;
   AVPixelFormat format_;
   av::SwsPtr sws_;
-  av::FramePtr layout_;
-  std::unique_ptr<AVBufferPool, PoolDeleter> pool_;
 };
 
 class RgbConverter final : public FrameConverter {

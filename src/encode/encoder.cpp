@@ -1,9 +1,5 @@
 #include "encode/encoder.h"
 
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
 #include <fmt/format.h>
 
 #include "encode/formats.h"
@@ -54,14 +50,6 @@ std::unique_ptr<VideoEncoder> VideoEncoder::Open(const std::string& path, VideoF
         fmt::format("video size must be positive, got {}x{}", settings.width, settings.height));
   // libav logs to stderr by default; our errors carry its message, so keep only the fatal ones.
   av_log_set_level(AV_LOG_ERROR);
-#ifdef __GLIBC__
-  // libx264 reads some memory it allocated but never wrote, and its output depends on it: a
-  // second encoder in one process, or one opened after the heap held other data, wrote different
-  // bytes. With this, glibc hands out every block zeroed, as fresh pages from the kernel are, so
-  // the same frames give the same bytes whatever the heap held before (0xff: blocks are filled
-  // with perturb ^ 0xff when allocated).
-  mallopt(M_PERTURB, 0xff);
-#endif
   switch (format) {
     case VideoFormat::Mp4:
     case VideoFormat::Webm:
