@@ -70,7 +70,8 @@ std::string Now() {
   return text;
 }
 
-/// CSV in long form (table, row, column, value): one file holds tables of different shapes.
+/// CSV in long form (table, row, column, value), one line per cell: one file holds tables of
+/// different shapes. Numbers are written in full, labels as their text.
 std::string Csv(const std::vector<Table>& tables) {
   auto quote = [](const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -80,17 +81,13 @@ std::string Csv(const std::vector<Table>& tables) {
   };
   std::string csv = "table,row,column,value\n";
   for (const Table& t : tables)
-    for (const auto& row : t.rows) {
-      // A row is named by its label cells, joined: "box_muller float", "final 1920x1080"
-      std::string key;
-      for (const Cell& c : row)
-        if (!c.value && c.text != "—") key += (key.empty() ? "" : " ") + c.text;
-      for (std::size_t i = 0; i < row.size() && i < t.columns.size(); ++i) {
-        if (!row[i].value) continue;
-        csv +=
-            fmt::format("{},{},{},{:.9g}\n", t.id, quote(key), quote(t.columns[i]), *row[i].value);
+    for (std::size_t r = 0; r < t.rows.size(); ++r)
+      for (std::size_t i = 0; i < t.rows[r].size() && i < t.columns.size(); ++i) {
+        const Cell& cell = t.rows[r][i];
+        if (!cell.value && cell.text == "—") continue;
+        csv += fmt::format("{},{},{},{}\n", t.id, r + 1, quote(t.columns[i]),
+                           cell.value ? fmt::format("{:.9g}", *cell.value) : quote(cell.text));
       }
-    }
   return csv;
 }
 
@@ -205,7 +202,7 @@ void AddBenchCommand(CLI::App& root, CommandRun& run) {
   CLI::App* cmd = root.add_subcommand(
       "bench", "measure speed against accuracy: warps, point counts, presets, encoders");
   cmd->add_flag("--quick", o->quick, "fewer samples, frames and settings: under a minute");
-  cmd->add_option("--csv", o->csv, "also write every measurement as CSV (table,row,column,value)")
+  cmd->add_option("--csv", o->csv, "also write every cell as CSV: table,row,column,value")
       ->type_name("FILE");
   cmd->callback([o, &run] { run = [o] { return bench::Run(*o); }; });
 }

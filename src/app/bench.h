@@ -74,8 +74,8 @@ struct Timed {
   bool ok = false;  ///< it ran and exited with status 0
 };
 
-/// Runs argv (searched in PATH) with stdout and stderr discarded; peak memory is the child's
-/// VmHWM, sampled every 5 ms.
+/// Runs argv (searched in PATH) with stdout and stderr discarded; peak memory is the largest
+/// VmHWM of the child and its descendants, sampled every 5 ms.
 Timed RunTimed(const std::vector<std::string>& argv);
 /// The median of `runs` runs by wall time; the first failed run if one fails.
 Timed MedianRun(int runs, const std::vector<std::string>& argv);

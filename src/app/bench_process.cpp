@@ -28,6 +28,19 @@ double PeakMb(pid_t pid) {
   return 0;
 }
 
+/// The largest peak of pid and its descendants (matplotlib's ffmpeg is a child of python), as
+/// /usr/bin/time reports the largest of a process and its children.
+double TreePeakMb(pid_t pid) {
+  double peak = PeakMb(pid);
+  std::error_code ec;
+  for (const auto& task :
+       std::filesystem::directory_iterator(fmt::format("/proc/{}/task", pid), ec)) {
+    std::ifstream children(task.path() / "children");
+    for (pid_t child; children >> child;) peak = std::max(peak, TreePeakMb(child));
+  }
+  return peak;
+}
+
 }  // namespace
 
 // wait4's ru_maxrss would report this process's own peak: posix_spawn's vfork child carries
@@ -51,7 +64,7 @@ Timed RunTimed(const std::vector<std::string>& argv) {
     const pid_t done = waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
     if (done < 0) return t;
-    t.peak_mb = std::max(t.peak_mb, PeakMb(pid));
+    t.peak_mb = std::max(t.peak_mb, TreePeakMb(pid));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   t.seconds = SecondsSince(start);

@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# The speed comparison of issue 5, side by side in one run on this machine: the reference scene
+# (tests/bench/reference.toml: 2000 dots, square -> disk -> disk, 4 s, libx264 crf 23 preset
+# medium yuv420p) rendered by warpreel, encoded by ffmpeg alone from warpreel's y4m (the floor),
+# and drawn by matplotlib (tests/bench/matplotlib_reference.py); then the issue's other targets.
+#
+#   tests/bench/compare.sh                  # WARPREEL=path/to/warpreel to pick the binary
+#   RUNS=5 tests/bench/compare.sh           # hyperfine runs per command (default 3)
+#   QUICK=1 tests/bench/compare.sh          # 480p only, no 40 s memory run
+#
+# Needs hyperfine, ffmpeg and GNU time (/usr/bin/time); python3-matplotlib for the matplotlib
+# rows. Manim CE is not installable here (not in Debian, no PyPI): its numbers are the issue's.
+# Wall times mean little on a busy machine: the load average is printed before and after.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+W=${WARPREEL:-}
+if [[ -z $W ]]; then
+  for candidate in "$root/build-bench/warpreel" "$root/build/warpreel" "$(command -v warpreel || true)"; do
+    if [[ -n $candidate && -x $candidate ]]; then W=$candidate && break; fi
+  done
+fi
+[[ -x $W ]] || { echo "compare.sh: no warpreel binary; set WARPREEL=path" >&2; exit 2; }
+for tool in hyperfine ffmpeg /usr/bin/time; do
+  command -v "$tool" > /dev/null || { echo "compare.sh: $tool is needed" >&2; exit 2; }
+done
+RUNS=${RUNS:-3}
+QUICK=${QUICK:-0}
+PY=""
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c 'import matplotlib, numpy' 2> /dev/null; then PY=$candidate && break; fi
+done
+
+scene="$here/reference.toml"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+x264=(-c:v libx264 -crf 23 -preset medium -pix_fmt yuv420p)
+
+echo "compare.sh  $(date '+%Y-%m-%d %H:%M:%S %Z')"
+echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), $(nproc) cores"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "tools: $("$W" --version), $(ffmpeg -version | head -1 | cut -d' ' -f1-3), $(hyperfine --version)," \
+  "matplotlib ${PY:+$($PY -c 'import matplotlib; print(matplotlib.__version__)')}${PY:-not installed}"
+echo
+
+# mean and stddev (s) of a hyperfine CSV row: "1.234 0.056"
+stat_of() { awk -F, -v name="$2" '$1 == name { printf "%.3f %.3f", $2, $3 }' "$1"; }
+# peak resident memory (MB) of one run: GNU time's %M is the largest of the process and its children
+peak_of() { /usr/bin/time -f '%M' -o "$work/mem" "$@" > /dev/null 2>&1 && awk '{ printf "%.0f", $1 / 1024 }' "$work/mem"; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
+rows=()
+dots_rows=()
+row() { rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "$@")"); }
+
+# 1. The reference scene against the peers ------------------------------------------------------
+sizes=("draft 854x480 15")
+[[ $QUICK == 1 ]] || sizes+=("final 1920x1080 60")
+declare -A ours floor peer mem_ours mem_floor mem_peer
+for entry in "${sizes[@]}"; do
+  read -r quality size fps <<< "$entry"
+  "$W" render "$scene" --quality "$quality" -o "$work/ref_$quality.y4m" --quiet
+  commands=(-n warpreel "$W render $scene --quality $quality -o $work/w.mp4 --quiet"
+            -n floor "ffmpeg -y -loglevel error -i $work/ref_$quality.y4m ${x264[*]} $work/f.mp4")
+  [[ -n $PY ]] && commands+=(-n matplotlib "$PY $here/matplotlib_reference.py --size $size --fps $fps -o $work/m.mp4")
+  echo "== reference scene, $size at $fps fps"
+  hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/ref_$quality.csv" "${commands[@]}" | grep -E 'Benchmark|Time'
+  ours[$quality]=$(stat_of "$work/ref_$quality.csv" warpreel)
+  floor[$quality]=$(stat_of "$work/ref_$quality.csv" floor)
+  mem_ours[$quality]=$(peak_of "$W" render "$scene" --quality "$quality" -o "$work/w.mp4" --quiet)
+  mem_floor[$quality]=$(peak_of ffmpeg -y -loglevel error -i "$work/ref_$quality.y4m" "${x264[@]}" "$work/f.mp4")
+  if [[ -n $PY ]]; then
+    peer[$quality]=$(stat_of "$work/ref_$quality.csv" matplotlib)
+    mem_peer[$quality]=$(peak_of "$PY" "$here/matplotlib_reference.py" --size "$size" --fps "$fps" -o "$work/m.mp4")
+  fi
+  rm -f "$work/ref_$quality.y4m"
+done
+
+# 2. 10k dots at 1080p60 against ffmpeg encoding the same frames, for three presets -------------
+if [[ $QUICK != 1 ]]; then
+  "$W" render "$scene" --quality final --set points.count=10000 -o "$work/dots.y4m" --quiet
+  for preset in ultrafast veryfast medium; do
+    echo "== 10k dots, 1920x1080 at 60 fps, preset $preset"
+    hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/dots_$preset.csv" \
+      -n warpreel "$W render $scene --quality final --set points.count=10000 --preset $preset -o $work/w.mp4 --quiet" \
+      -n floor "ffmpeg -y -loglevel error -i $work/dots.y4m -c:v libx264 -crf 23 -preset $preset -pix_fmt yuv420p $work/f.mp4" \
+      | grep -E 'Benchmark|Time'
+    read -r a _ <<< "$(stat_of "$work/dots_$preset.csv" warpreel)"
+    read -r b _ <<< "$(stat_of "$work/dots_$preset.csv" floor)"
+    r=$(ratio "$a" "$b")
+    dots_rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "10k dots 1080p60 4 s, $preset / floor" "${a}s" "${b}s" \
+      "$r" "≤ 1.10" "$(awk -v r="$r" 'BEGIN { print (r <= 1.10 ? "yes" : "NO") }')")")
+  done
+  rm -f "$work/dots.y4m"
+fi
+
+# 3. GIF, still, memory ------------------------------------------------------------------------
+echo "== GIF 480p15 and the 10k-point still"
+hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/misc.csv" \
+  -n gif "$W render $scene --quality draft -o $work/ref.gif --quiet" \
+  -n still "$W stage cosine_hemisphere --stage 3 --set points.count=10000 -o $work/still.png" \
+  -n version "$W --version" | grep -E 'Benchmark|Time'
+read -r gif _ <<< "$(stat_of "$work/misc.csv" gif)"
+read -r still _ <<< "$(stat_of "$work/misc.csv" still)"
+read -r startup _ <<< "$(stat_of "$work/misc.csv" version)"
+gif_mem=$(peak_of "$W" render "$scene" --quality draft -o "$work/ref.gif" --quiet)
+if [[ $QUICK != 1 ]]; then
+  echo "== peak memory at 1080p60: 4 s and 40 s"
+  long=(--set stage.1.hold=5 --set stage.2.transition=12.5 --set stage.2.hold=5 --set stage.3.transition=12.5
+        --set stage.3.hold=5)
+  mem4=${mem_ours[final]}
+  mem40=$(peak_of "$W" render "$scene" --quality final "${long[@]}" -o "$work/long.mp4" --quiet)
+  mem4u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast -o "$work/w.mp4" --quiet)
+  mem40u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast "${long[@]}" -o "$work/long.mp4" --quiet)
+fi
+
+# The table --------------------------------------------------------------------------------------
+met() { awk -v a="$1" -v b="$2" 'BEGIN { print (a <= b ? "yes" : "NO") }'; }
+echo
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo
+printf '%-30s %16s %16s %16s %12s\n' "reference scene (mean ± sd s)" "warpreel" "ffmpeg floor" "matplotlib" "Manim CE*"
+for entry in "${sizes[@]}"; do
+  read -r quality size fps <<< "$entry"
+  manim=$([[ $quality == draft ]] && echo 17.3 || echo 64.6)
+  read -r o os <<< "${ours[$quality]}"
+  read -r f fs <<< "${floor[$quality]}"
+  p="—" && [[ -n ${peer[$quality]:-} ]] && read -r pm ps <<< "${peer[$quality]}" && p="$pm ± $ps"
+  printf '%-30s %16s %16s %16s %12s\n' "$size ${fps} fps" "$o ± $os" "$f ± $fs" "$p" "$manim"
+  printf '%-30s %16s %16s %16s %12s\n' "  peak memory MB" "${mem_ours[$quality]}" "${mem_floor[$quality]}" \
+    "${mem_peer[$quality]:-—}" "$([[ $quality == final ]] && echo 664 || echo —)"
+  printf '%-30s %16s %16s %16s %12s\n' "  time / warpreel's time" "1.00" "$(ratio "$f" "$o")" \
+    "$([[ -n ${pm:-} ]] && ratio "$pm" "$o" || echo —)" "$(ratio "$manim" "$o")"
+  unset pm
+done
+echo "* Manim CE: not installable here (not in Debian, no PyPI access); the issue's numbers, reported, not measured here."
+echo "  'floor' is ffmpeg encoding warpreel's own y4m of the scene with the same settings. Above 1 in the"
+echo "  last row: warpreel is that many times faster; below 1: slower."
+echo
+printf '%-44s %10s %10s %8s  %-22s %s\n' "target" "warpreel" "reference" "ratio" "target" "met"
+read -r o480 _ <<< "${ours[draft]}"
+row "reference 480p15, whole process" "${o480}s" "—" "—" "≤ 1.0 s" "$(met "$o480" 1.0)"
+if [[ $QUICK != 1 ]]; then
+  read -r o1080 _ <<< "${ours[final]}"
+  read -r f1080 _ <<< "${floor[final]}"
+  r=$(ratio "$o1080" "$f1080")
+  row "reference 1080p60 / ffmpeg floor" "${o1080}s" "${f1080}s" "$r" "≤ 1.10" "$(met "$r" 1.10)"
+  row "peak memory 1080p60, medium: 4 s | 40 s" "${mem4}MB" "${mem40}MB" "$(ratio "$mem40" "$mem4")" \
+    "≤ 150 MB, ±10%" "$(met "$mem40" 150)"
+  row "peak memory 1080p60, ultrafast: 4 s | 40 s" "${mem4u}MB" "${mem40u}MB" "$(ratio "$mem40u" "$mem4u")" \
+    "≤ 150 MB, ±10%" "$(met "$mem40u" 150)"
+fi
+row "GIF 480p15 4 s, whole process" "${gif}s" "—" "—" "≤ 3 s" "$(met "$gif" 3)"
+row "  its peak memory" "${gif_mem}MB" "—" "—" "bounded" ""
+row "stage still 10k points 1080p, whole process" "${still}s" "—" "—" "≤ 0.100 s" "$(met "$still" 0.1)"
+row "  of which process start (warpreel --version)" "${startup}s" "—" "—" "" ""
+printf '%s\n' "${rows[@]}"
+[[ ${#dots_rows[@]} -gt 0 ]] && printf '%s\n' "${dots_rows[@]}"
+echo "(10k dots blitted into a 1080p frame and the SVG frame of 10k dots: warpreel bench, section 5.)"
