@@ -73,6 +73,11 @@ Camera Blend(const Camera& a, const Camera& b, double s) {
 Composer::Composer(const StageCache& cache, int width, int height)
     : cache_(&cache), width_(width), height_(height), duration_(SceneDuration(cache.scene())) {
   const Scene& scene = cache.scene();
+  // A point's colour depends on its u alone: computed once, not per dot per frame (an OKLab
+  // conversion with a cube, a pow and a sincos each)
+  const PointSet& points = cache.points();
+  colors_.reserve(points.size());
+  for (int i = 0; i < points.size(); ++i) colors_.push_back(ColorOfUniforms(points.point(i)[0], points.point(i)[1]));
   charts_ = PrepareCharts(scene);
   for (const Panel& panel : scene.panels) {
     PanelView view{Timeline(panel), {0.0}};
@@ -180,7 +185,9 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int i, int j) { return depth[i] != depth[j] ? depth[i] < depth[j] : i < j; });
+  auto back_to_front = [&](int i, int j) { return depth[i] != depth[j] ? depth[i] < depth[j] : i < j; };
+  // Planar stages seen from above have one depth: the id order is already sorted
+  if (!std::is_sorted(order.begin(), order.end(), back_to_front)) std::sort(order.begin(), order.end(), back_to_front);
 
   double base = view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
@@ -194,9 +201,8 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   dots.dots.reserve(n);
   for (int i : order) {
     if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z)) continue;
-    const double* u = points.point(i);
     float scale = static_cast<float>(Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
-    Dot dot{Vec2f(camera.Project(world[i])), radius * scale, ColorOfUniforms(u[0], u[1])};
+    Dot dot{Vec2f(camera.Project(world[i])), radius * scale, colors_[i]};
     if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
       dot.radius *= hl.radius_scale;
       emphasised.dots.push_back(dot);

@@ -41,6 +41,7 @@ class Composer {
   double duration_;
   std::vector<PanelView> panels_;
   std::vector<ChartData> charts_;  ///< per panel; empty runs for stage panels
+  std::vector<Rgba> colors_;       ///< each point's colour, by id
 };
 
 /// Blends two cameras by s (elevation, azimuth, target and zoom alike).
