@@ -6,8 +6,10 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -34,16 +36,23 @@ RenderStats RunRender(const RenderJob& job) {
   auto start = std::chrono::steady_clock::now();
   StageCache cache(*job.scene);
   Composer composer(cache, job.width, job.height);
-  std::unique_ptr<VideoEncoder> encoder;
+  // Opening x264 takes 15-35 ms, and a worker's first frame (fonts, dot sprites) as long: the
+  // encoder opens on a thread of its own while the workers draw, and they take their converters
+  // once it is open.
+  std::future<std::unique_ptr<VideoEncoder>> opening;
   if (job.format) {
     EncodeSettings settings = job.encode;
     settings.width = job.width, settings.height = job.height, settings.fps = job.fps;
-    encoder = VideoEncoder::Open(job.video_path, *job.format, settings);
+    opening = std::async(std::launch::async,
+                         [&job, settings] { return VideoEncoder::Open(job.video_path, *job.format, settings); });
   }
-  int passes = encoder ? encoder->passes() : 1;
+  std::promise<VideoEncoder*> opened;
+  const std::shared_future<VideoEncoder*> encoder_ready = opened.get_future().share();
+  std::unique_ptr<VideoEncoder> encoder;
+  int passes = 1;  // the encoder's, once it is open
   int total = job.last - job.first;
   int threads = std::max(1, std::min(job.threads, total));
-  Progress progress(job.progress, total * passes);
+  std::optional<Progress> progress;
 
   for (int pass = 0; pass < passes; ++pass) {
     std::mutex mutex;
@@ -57,7 +66,7 @@ RenderStats RunRender(const RenderJob& job) {
     auto worker = [&] {
       try {
         Rasterizer rasterizer;
-        std::unique_ptr<FrameConverter> converter = encoder ? encoder->make_converter(pass) : nullptr;
+        std::unique_ptr<FrameConverter> converter;
         for (;;) {
           int f;
           {
@@ -70,14 +79,17 @@ RenderStats RunRender(const RenderJob& job) {
           PreparedFrame prepared;
           // Per-frame files are written on the first pass only
           if (pass == 0 && !job.svg_dir.empty()) WriteFileAtomically(FramePath(job.svg_dir, f, "svg"), ToSvg(list));
-          if (converter || (pass == 0 && !job.png_dir.empty())) {
+          if (job.format || (pass == 0 && !job.png_dir.empty())) {
             const Image& image = rasterizer.draw(list);
             if (pass == 0 && !job.png_dir.empty()) {
               TempOutput png(FramePath(job.png_dir, f, "png"));
               WritePng(image, png.temp_path());
               png.Commit();
             }
-            if (converter) prepared = converter->convert({image.pixels.data(), image.stride, image.width, image.height});
+            if (job.format) {
+              if (!converter) converter = encoder_ready.get()->make_converter(pass);
+              prepared = converter->convert({image.pixels.data(), image.stride, image.width, image.height});
+            }
           }
           std::lock_guard lock(mutex);
           done.emplace(f, std::move(prepared));
@@ -95,6 +107,17 @@ RenderStats RunRender(const RenderJob& job) {
     std::vector<std::thread> pool;
     for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
     try {
+      if (opening.valid()) {
+        try {
+          encoder = opening.get();
+        } catch (...) {
+          opened.set_exception(std::current_exception());  // wakes workers waiting for it
+          throw;
+        }
+        opened.set_value(encoder.get());
+        passes = encoder->passes();
+      }
+      if (!progress) progress.emplace(job.progress, total * passes);
       while (next_write < job.last) {
         PreparedFrame frame;
         {
@@ -113,7 +136,7 @@ RenderStats RunRender(const RenderJob& job) {
           ++next_write;
         }
         room.notify_all();
-        progress.Advance();
+        progress->Advance();
       }
     } catch (...) {
       std::lock_guard lock(mutex);
@@ -130,7 +153,7 @@ RenderStats RunRender(const RenderJob& job) {
     ThrowIfInterrupted();
     if (encoder) encoder->end_pass(pass);
   }
-  progress.Finish();
+  if (progress) progress->Finish();
   RenderStats stats;
   stats.frames = total;
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
