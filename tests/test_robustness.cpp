@@ -35,76 +35,127 @@ std::string Stage(const std::string& warp, const std::string& extra) {
   return "[[stage]]\nwarp = \"" + warp + "\"\nhold = 0.2\n" + extra;
 }
 
-std::string Render(const std::string& flags = "") { return "render scene.toml" + kFlags + " " + flags; }
+std::string Render(const std::string& flags = "") {
+  return "render scene.toml" + kFlags + " " + flags;
+}
 
 std::vector<Hostile> HostileScenes() {
   return {
-      {"unknown key", kStage + "colour = 1\n", Render(), "scene.toml:4:1: unknown key \"colour\" in a square stage", 1},
-      {"unknown top key", "titel = \"x\"\n" + kStage, Render(), "scene.toml:1:1: unknown key \"titel\" in the scene; did you mean \"title\"?", 1},
-      {"wrong type", "[[stage]]\nwarp = 3\n", Render(), "scene.toml:2:8: warp must be a string, not an integer", 1},
-      {"missing warp", "[[stage]]\nhold = 1\n", Render(), "scene.toml:1:1: this stage has no warp", 1},
-      {"count 0", "[points]\ncount = 0\n" + kStage, Render(), "scene.toml:2:9: count must be at least 1, not 0", 1},
-      {"count -5", "[points]\ncount = -5\n" + kStage, Render(), "scene.toml:2:9: count must be at least 1", 1},
-      {"count 1e12", "[points]\ncount = 1e12\n" + kStage, Render(), "scene.toml:2:9: count = 1000000000000 is more than 4000000 points", 1},
-      {"count 2.5", "[points]\ncount = 2.5\n" + kStage, Render(), "scene.toml:2:9: count must be an integer, not a number", 1},
-      {"count beyond 64 bits", "[points]\ncount = 99999999999999999999\n" + kStage, Render(), "scene.toml:2:", 1},
-      {"seed negative", "[points]\nseed = -1\n" + kStage, Render(), "scene.toml:2:8: seed must be >= 0", 1},
-      {"unknown pattern", "[points]\npattern = \"sobel\"\n" + kStage, Render(), "did you mean \"sobol\"?", 1},
-      {"explicit u at 1", "[points]\npattern = \"explicit\"\nu = [[1.0, 0.5]]\n" + kStage, Render(), "scene.toml:3:7: uniforms lie in [0, 1), not 1", 1},
-      {"explicit without u", "[points]\npattern = \"explicit\"\n" + kStage, Render(), "needs u = [[u1, u2], ...]", 1},
-      {"alpha 0", Stage("ggx_ndf", "alpha_x = 0\n"), Render(), "scene.toml:4:11: ggx_ndf: alpha_x = 0 is outside", 1},
-      {"alpha negative", Stage("ggx_vndf", "alpha_y = -0.1\n"), Render(), "scene.toml:4:11: ggx_vndf: alpha_y = -0.1 is outside", 1},
-      {"alpha nan", Stage("ggx_ndf", "alpha_x = nan\n"), Render(), "scene.toml:4:11: alpha_x must be a finite number, not nan", 1},
-      {"alpha inf", Stage("ggx_ndf", "alpha_y = -inf\n"), Render(), "scene.toml:4:11: alpha_y must be a finite number", 1},
-      {"g = 1", Stage("henyey_greenstein", "g = 1\n"), Render(), "scene.toml:4:5: henyey_greenstein: g = 1 is outside (-1, 1)", 1},
-      {"g = -1", Stage("henyey_greenstein", "g = -1.0\n"), Render(), "scene.toml:4:5: henyey_greenstein: g = -1 is outside (-1, 1)", 1},
-      {"kappa < 0", Stage("von_mises_fisher", "kappa = -2\n"), Render(), "scene.toml:4:9: von_mises_fisher: kappa = -2 is outside", 1},
-      {"rate 0", Stage("exponential", "rate = 0\n"), Render(), "scene.toml:4:8: exponential: rate = 0 is outside", 1},
-      {"collinear triangle", Stage("triangle_fold", "p = [0, 0]\nq = [1, 1]\nr = [2, 2]\n"), Render(), "is degenerate", 1},
-      {"repeated vertices", Stage("triangle_low_distortion", "p = [1, 1]\nq = [1, 1]\nr = [1, 1]\n"), Render(), "is degenerate", 1},
-      {"vertex of 4 numbers", Stage("triangle_fold", "p = [0, 0, 0, 0]\n"), Render(), "scene.toml:4:5: p must be [x, y] or [x, y, z]", 1},
-      {"vertex nan", Stage("triangle_fold", "q = [nan, 0]\n"), Render(), "scene.toml:4:6: q must be a finite number, not nan", 1},
-      {"negative hold", "[[stage]]\nwarp = \"square\"\nhold = -1\n", Render(), "scene.toml:3:8: hold must be >= 0 seconds, not -1", 1},
-      {"negative transition", kStage + Stage("uniform_disk_polar", "transition = -0.5\n"), Render(), "scene.toml:7:14: transition must be >= 0 seconds", 1},
-      {"hold of a year", "[[stage]]\nwarp = \"square\"\nhold = 3e7\n", Render(), "scene.toml:3:8: hold = 30000000 s is longer than an hour", 1},
-      {"all durations zero", "[[stage]]\nwarp = \"square\"\nhold = 0\n[[stage]]\nwarp = \"uniform_disk_polar\"\nhold = 0\ntransition = 0\n",
-       Render(), "every hold and transition is 0, so only the last of the 2 stages would be seen", 1},
-      {"keyframe outside its stage", kStage + Stage("ggx_ndf", "transition = 1\nalpha_x = { keys = [[0, 0.1], [5, 0.5]] }\n"),
+      {"unknown key", kStage + "colour = 1\n", Render(),
+       "scene.toml:4:1: unknown key \"colour\" in a square stage", 1},
+      {"unknown top key", "titel = \"x\"\n" + kStage, Render(),
+       "scene.toml:1:1: unknown key \"titel\" in the scene; did you mean \"title\"?", 1},
+      {"wrong type", "[[stage]]\nwarp = 3\n", Render(),
+       "scene.toml:2:8: warp must be a string, not an integer", 1},
+      {"missing warp", "[[stage]]\nhold = 1\n", Render(), "scene.toml:1:1: this stage has no warp",
+       1},
+      {"count 0", "[points]\ncount = 0\n" + kStage, Render(),
+       "scene.toml:2:9: count must be at least 1, not 0", 1},
+      {"count -5", "[points]\ncount = -5\n" + kStage, Render(),
+       "scene.toml:2:9: count must be at least 1", 1},
+      {"count 1e12", "[points]\ncount = 1e12\n" + kStage, Render(),
+       "scene.toml:2:9: count = 1000000000000 is more than 4000000 points", 1},
+      {"count 2.5", "[points]\ncount = 2.5\n" + kStage, Render(),
+       "scene.toml:2:9: count must be an integer, not a number", 1},
+      {"count beyond 64 bits", "[points]\ncount = 99999999999999999999\n" + kStage, Render(),
+       "scene.toml:2:", 1},
+      {"seed negative", "[points]\nseed = -1\n" + kStage, Render(),
+       "scene.toml:2:8: seed must be >= 0", 1},
+      {"unknown pattern", "[points]\npattern = \"sobel\"\n" + kStage, Render(),
+       "did you mean \"sobol\"?", 1},
+      {"explicit u at 1", "[points]\npattern = \"explicit\"\nu = [[1.0, 0.5]]\n" + kStage, Render(),
+       "scene.toml:3:7: uniforms lie in [0, 1), not 1", 1},
+      {"explicit without u", "[points]\npattern = \"explicit\"\n" + kStage, Render(),
+       "needs u = [[u1, u2], ...]", 1},
+      {"alpha 0", Stage("ggx_ndf", "alpha_x = 0\n"), Render(),
+       "scene.toml:4:11: ggx_ndf: alpha_x = 0 is outside", 1},
+      {"alpha negative", Stage("ggx_vndf", "alpha_y = -0.1\n"), Render(),
+       "scene.toml:4:11: ggx_vndf: alpha_y = -0.1 is outside", 1},
+      {"alpha nan", Stage("ggx_ndf", "alpha_x = nan\n"), Render(),
+       "scene.toml:4:11: alpha_x must be a finite number, not nan", 1},
+      {"alpha inf", Stage("ggx_ndf", "alpha_y = -inf\n"), Render(),
+       "scene.toml:4:11: alpha_y must be a finite number", 1},
+      {"g = 1", Stage("henyey_greenstein", "g = 1\n"), Render(),
+       "scene.toml:4:5: henyey_greenstein: g = 1 is outside (-1, 1)", 1},
+      {"g = -1", Stage("henyey_greenstein", "g = -1.0\n"), Render(),
+       "scene.toml:4:5: henyey_greenstein: g = -1 is outside (-1, 1)", 1},
+      {"kappa < 0", Stage("von_mises_fisher", "kappa = -2\n"), Render(),
+       "scene.toml:4:9: von_mises_fisher: kappa = -2 is outside", 1},
+      {"rate 0", Stage("exponential", "rate = 0\n"), Render(),
+       "scene.toml:4:8: exponential: rate = 0 is outside", 1},
+      {"collinear triangle", Stage("triangle_fold", "p = [0, 0]\nq = [1, 1]\nr = [2, 2]\n"),
+       Render(), "is degenerate", 1},
+      {"repeated vertices",
+       Stage("triangle_low_distortion", "p = [1, 1]\nq = [1, 1]\nr = [1, 1]\n"), Render(),
+       "is degenerate", 1},
+      {"vertex of 4 numbers", Stage("triangle_fold", "p = [0, 0, 0, 0]\n"), Render(),
+       "scene.toml:4:5: p must be [x, y] or [x, y, z]", 1},
+      {"vertex nan", Stage("triangle_fold", "q = [nan, 0]\n"), Render(),
+       "scene.toml:4:6: q must be a finite number, not nan", 1},
+      {"negative hold", "[[stage]]\nwarp = \"square\"\nhold = -1\n", Render(),
+       "scene.toml:3:8: hold must be >= 0 seconds, not -1", 1},
+      {"negative transition", kStage + Stage("uniform_disk_polar", "transition = -0.5\n"), Render(),
+       "scene.toml:7:14: transition must be >= 0 seconds", 1},
+      {"hold of a year", "[[stage]]\nwarp = \"square\"\nhold = 3e7\n", Render(),
+       "scene.toml:3:8: hold = 30000000 s is longer than an hour", 1},
+      {"all durations zero",
+       "[[stage]]\nwarp = \"square\"\nhold = 0\n[[stage]]\nwarp = \"uniform_disk_polar\"\nhold = "
+       "0\ntransition = 0\n",
+       Render(), "every hold and transition is 0, so only the last of the 2 stages would be seen",
+       1},
+      {"keyframe outside its stage",
+       kStage + Stage("ggx_ndf", "transition = 1\nalpha_x = { keys = [[0, 0.1], [5, 0.5]] }\n"),
        Render(), "a keyframe of alpha_x at t = 5 s lies outside its stage, which lasts 1.2 s", 1},
-      {"keyframe times decreasing", kStage + Stage("ggx_ndf", "alpha_x = { keys = [[1, 0.1], [0.5, 0.5]] }\n"), Render(),
+      {"keyframe times decreasing",
+       kStage + Stage("ggx_ndf", "alpha_x = { keys = [[1, 0.1], [0.5, 0.5]] }\n"), Render(),
        "keyframe times must increase (0.5 after 1)", 1},
-      {"keyframe at negative time", kStage + Stage("ggx_ndf", "alpha_x = { keys = [[-1, 0.1]] }\n"), Render(),
-       "keyframe time must be >= 0 seconds", 1},
-      {"keyframe value out of range", kStage + Stage("ggx_ndf", "alpha_x = { keys = [[0, 0.1], [0.5, -0.1]] }\n"), Render(),
+      {"keyframe at negative time", kStage + Stage("ggx_ndf", "alpha_x = { keys = [[-1, 0.1]] }\n"),
+       Render(), "keyframe time must be >= 0 seconds", 1},
+      {"keyframe value out of range",
+       kStage + Stage("ggx_ndf", "alpha_x = { keys = [[0, 0.1], [0.5, -0.1]] }\n"), Render(),
        "scene.toml:7:37: ggx_ndf: alpha_x = -0.1 is outside", 1},
-      {"keyframes empty", kStage + Stage("ggx_ndf", "alpha_x = { keys = [] }\n"), Render(), "need at least one [t, value]", 1},
-      {"keyframe of a vector", kStage + Stage("triangle_fold", "p = { keys = [[0, 1]] }\n"), Render(), "p must be an array, not a table", 1},
-      {"unknown easing", kStage + Stage("ggx_ndf", "alpha_x = { keys = [[0, 0.1]], ease = \"bounce\" }\n"), Render(), "unknown easing \"bounce\"", 1},
+      {"keyframes empty", kStage + Stage("ggx_ndf", "alpha_x = { keys = [] }\n"), Render(),
+       "need at least one [t, value]", 1},
+      {"keyframe of a vector", kStage + Stage("triangle_fold", "p = { keys = [[0, 1]] }\n"),
+       Render(), "p must be an array, not a table", 1},
+      {"unknown easing",
+       kStage + Stage("ggx_ndf", "alpha_x = { keys = [[0, 0.1]], ease = \"bounce\" }\n"), Render(),
+       "unknown easing \"bounce\"", 1},
       {"malformed TOML", "[[stage]\nwarp = \"square\"\n", Render(), "scene.toml:1:", 1},
       {"unterminated string", "title = \"never closed\n" + kStage, Render(), "scene.toml:1:", 1},
-      {"duplicate key", "[[stage]]\nwarp = \"square\"\nwarp = \"cube\"\n", Render(), "scene.toml:3:", 1},
+      {"duplicate key", "[[stage]]\nwarp = \"square\"\nwarp = \"cube\"\n", Render(),
+       "scene.toml:3:", 1},
       // toml++ 3.3 reaches __builtin_unreachable on these (its issues #190, #295)
-      {"bare non-ASCII", kStage + "label = θ\n", Render(), "scene.toml:4:9: U+03B8 outside a quoted string", 1},
-      {"non-ASCII in a number", kStage + "hold = 1.5§\n", Render(), "scene.toml:4:11: U+00A7 in a value", 1},
+      {"bare non-ASCII", kStage + "label = θ\n", Render(),
+       "scene.toml:4:9: U+03B8 outside a quoted string", 1},
+      {"non-ASCII in a number", kStage + "hold = 1.5§\n", Render(),
+       "scene.toml:4:11: U+00A7 in a value", 1},
       {"non-ASCII after a line-ending backslash", kStage + "label = \"\"\"\\\n§\"\"\"\n", Render(),
        "scene.toml:5:1: U+00A7 after a backslash", 1},
-      {"non-ASCII in strings and comments is fine", "title = \"θ → φ\"  # π\n" + kStage + "label = '''Φ⁻¹'''\n",
-       Render(), "wrote out.mp4", 0},
+      {"non-ASCII in strings and comments is fine",
+       "title = \"θ → φ\"  # π\n" + kStage + "label = '''Φ⁻¹'''\n", Render(), "wrote out.mp4", 0},
       {"empty file", "\n", Render(), "the scene has no [[stage]]", 1},
       {"comments only", "# nothing here\n", Render(), "the scene has no [[stage]]", 1},
       {"empty stage list", "stage = []\n", Render(), "scene.toml:1:9: the stage list is empty", 1},
-      {"stage list of numbers", "stage = [1, 2]\n", Render(), "scene.toml:1:10: a stage must be a table, not an integer", 1},
-      {"stage and panel", kStage + "[[panel]]\n", Render(), "either [[stage]] or [[panel]], not both", 1},
+      {"stage list of numbers", "stage = [1, 2]\n", Render(),
+       "scene.toml:1:10: a stage must be a table, not an integer", 1},
+      {"stage and panel", kStage + "[[panel]]\n", Render(),
+       "either [[stage]] or [[panel]], not both", 1},
       {"empty panel list", "panel = []\n", Render(), "the panel list is empty", 1},
-      {"deep nesting", "a = " + std::string(5000, '[') + std::string(5000, ']') + "\n", Render(), "scene.toml:1:", 1},
-      {"view out of range", kStage + "[view]\nscale = 0\n", Render(), "scene.toml:5:9: scale must lie in [0.05, 20], not 0", 1},
-      {"highlight id out of range", "[points]\ncount = 16\n" + kStage + "[highlight]\nids = [16]\n", Render(),
-       "ids must lie in [0, 16), not 16", 1},
-      {"a thousand and one stages", "stage = [" + [] {
-         std::string s;
-         for (int i = 0; i < 1001; ++i) s += "{warp = \"square\"},";
-         return s;
-       }() + "]\n",
+      {"deep nesting", "a = " + std::string(5000, '[') + std::string(5000, ']') + "\n", Render(),
+       "scene.toml:1:", 1},
+      {"view out of range", kStage + "[view]\nscale = 0\n", Render(),
+       "scene.toml:5:9: scale must lie in [0.05, 20], not 0", 1},
+      {"highlight id out of range", "[points]\ncount = 16\n" + kStage + "[highlight]\nids = [16]\n",
+       Render(), "ids must lie in [0, 16), not 16", 1},
+      {"a thousand and one stages",
+       "stage = [" +
+           [] {
+             std::string s;
+             for (int i = 0; i < 1001; ++i) s += "{warp = \"square\"},";
+             return s;
+           }() +
+           "]\n",
        Render(), "1001 stages are more than the 1000", 1},
   };
 }
@@ -113,55 +164,87 @@ std::vector<Hostile> HostileFlags() {
   return {
       {"--fps 0", kStage, Render("--fps 0"), "--fps", 2},
       {"--fps -3", kStage, Render("--fps -3"), "--fps", 2},
-      {"--size 0x0", kStage, "render scene.toml -o out.mp4 --size 0x0", "width and height must lie in [16, 8192]", 2},
-      {"--size 100000x100000", kStage, "render scene.toml -o out.mp4 --size 100000x100000", "must lie in [16, 8192]", 2},
-      {"--size beyond int", kStage, "render scene.toml -o out.mp4 --size 99999999999x16", "expected WIDTHxHEIGHT", 2},
+      {"--size 0x0", kStage, "render scene.toml -o out.mp4 --size 0x0",
+       "width and height must lie in [16, 8192]", 2},
+      {"--size 100000x100000", kStage, "render scene.toml -o out.mp4 --size 100000x100000",
+       "must lie in [16, 8192]", 2},
+      {"--size beyond int", kStage, "render scene.toml -o out.mp4 --size 99999999999x16",
+       "expected WIDTHxHEIGHT", 2},
       {"--size 64", kStage, "render scene.toml -o out.mp4 --size 64", "expected WIDTHxHEIGHT", 2},
-      {"odd size for mp4", kStage, "render scene.toml -o out.mp4 --size 65x64", "mp4 needs an even width and height", 1},
-      {"odd size for webm", kStage, "render scene.toml -o out.webm --size 64x17", "webm needs an even width and height", 1},
+      {"odd size for mp4", kStage, "render scene.toml -o out.mp4 --size 65x64",
+       "mp4 needs an even width and height", 1},
+      {"odd size for webm", kStage, "render scene.toml -o out.webm --size 64x17",
+       "webm needs an even width and height", 1},
       {"--frames 5:2", kStage, Render("--frames 5:2"), "A must be less than B", 2},
       {"--frames a:b", kStage, Render("--frames a:b"), "A and B must be frame numbers", 2},
       {"--frames 5", kStage, Render("--frames 5"), "expected A:B", 2},
       {"--frames -1:3", kStage, Render("--frames -1:3"), "A and B must be frame numbers", 2},
-      {"--frames past the end", kStage, Render("--frames 0:1000"), "--frames 0:1000: the scene has frames 0:3 at 15 fps", 1},
+      {"--frames past the end", kStage, Render("--frames 0:1000"),
+       "--frames 0:1000: the scene has frames 0:3 at 15 fps", 1},
       {"--count 0", kStage, Render("--count 0"), "--count", 2},
       {"--count 2.5", kStage, Render("--count 2.5"), "--count", 2},
-      {"--count 1e9", kStage, Render("--count 1000000000"), "is more than 4000000 points (about 24000 MB per stage); pass --allow-huge", 1},
+      {"--count 1e9", kStage, Render("--count 1000000000"),
+       "is more than 4000000 points (about 24000 MB per stage); pass --allow-huge", 1},
       {"--threads 0", kStage, Render("--threads 0"), "--threads", 2},
       {"--quality superb", kStage, Render("--quality superb"), "--quality", 2},
-      {"--set stage 0", kStage, Render("--set stage.0.hold=1"), "--set stage.0.hold=1: there is no stage.0 (the scene has 1 of them, counted from 1)", 1},
+      {"--set stage 0", kStage, Render("--set stage.0.hold=1"),
+       "--set stage.0.hold=1: there is no stage.0 (the scene has 1 of them, counted from 1)", 1},
       {"--set stage 2 of 1", kStage, Render("--set stage.2.hold=1"), "there is no stage.2", 1},
-      {"--set unknown path", kStage, Render("--set foo.bar=1"), "--set foo.bar=1: unknown key \"foo\" in the scene", 1},
-      {"--set misspelled key", kStage, Render("--set stage.1.hodl=1"), "--set stage.1.hodl=1: unknown key \"hodl\" in a square stage; did you mean \"hold\"?", 1},
-      {"--set into a value", kStage, Render("--set stage.1.hold.x=1"), "stage.1.hold is not a table", 1},
+      {"--set unknown path", kStage, Render("--set foo.bar=1"),
+       "--set foo.bar=1: unknown key \"foo\" in the scene", 1},
+      {"--set misspelled key", kStage, Render("--set stage.1.hodl=1"),
+       "--set stage.1.hodl=1: unknown key \"hodl\" in a square stage; did you mean \"hold\"?", 1},
+      {"--set into a value", kStage, Render("--set stage.1.hold.x=1"),
+       "stage.1.hold is not a table", 1},
       {"--set without =", kStage, Render("--set nonsense"), "expected KEY=VALUE", 1},
       {"--set empty key", kStage, Render("--set =3"), "expected KEY=VALUE", 1},
       {"--set trailing dot", kStage, Render("--set stage.1.=3"), "is not a dotted path", 1},
-      {"--set bad value", kStage, Render("--set stage.1.hold=-2"), "--set stage.1.hold=-2: hold must be >= 0 seconds", 1},
-      {"--set nan", kStage, Render("--set stage.1.warp=ggx_ndf --set stage.1.alpha_x=nan"), "--set stage.1.alpha_x=nan: alpha_x must be a finite number", 1},
-      {"--set out of range", kStage, Render("--set stage.1.warp=ggx_ndf --set stage.1.alpha_x=0"), "--set stage.1.alpha_x=0: ggx_ndf: alpha_x = 0 is outside", 1},
-      {"--set smuggles a table", kStage, Render("--set 'stage.1.hold=1\n[points]\ncount=0'"), "--set stage.1.hold=1\\n[points]\\ncount=0: hold must be a number", 1},
-      {"--set unbalanced quote", kStage, Render("--set \"stage.1.hold='\""), "--set stage.1.hold=': hold must be a number, not a string", 1},
-      {"--set whole stage", kStage, Render("--set 'stage.1={warp=\"ggx_ndf\", alpha_x=-1}'"), "ggx_ndf: alpha_x = -1 is outside", 1},
-      {"unknown extension", kStage, "render scene.toml -o out.avi --size 64x64", "-o out.avi: unknown video format", 1},
-      {"no extension", kStage, "render scene.toml -o out --size 64x64", "-o out: unknown video format", 1},
-      {"output into a missing folder", kStage, "render scene.toml -o missing/out.mp4 --size 64x64", "missing/out.mp4: the folder missing does not exist", 1},
-      {"output is a folder", kStage, "render scene.toml -o folder.mp4 --size 64x64", "folder.mp4: is a folder", 1},
-      {"no such scene file", "", "render nowhere.toml -o out.mp4", "nowhere.toml: no such scene file", 1},
-      {"no such built-in", "", "render cosine_hemisphre -o out.mp4", "did you mean \"cosine_hemisphere\"?", 1},
-      {"a folder as scene", "", "render folder.mp4/ -o out.mp4", "is a folder, not a scene file", 1},
-      {"100000 frames at 4k", kStage, "render scene.toml -o out.mp4 --quality 4k --set stage.1.hold=1700",
+      {"--set bad value", kStage, Render("--set stage.1.hold=-2"),
+       "--set stage.1.hold=-2: hold must be >= 0 seconds", 1},
+      {"--set nan", kStage, Render("--set stage.1.warp=ggx_ndf --set stage.1.alpha_x=nan"),
+       "--set stage.1.alpha_x=nan: alpha_x must be a finite number", 1},
+      {"--set out of range", kStage, Render("--set stage.1.warp=ggx_ndf --set stage.1.alpha_x=0"),
+       "--set stage.1.alpha_x=0: ggx_ndf: alpha_x = 0 is outside", 1},
+      {"--set smuggles a table", kStage, Render("--set 'stage.1.hold=1\n[points]\ncount=0'"),
+       "--set stage.1.hold=1\\n[points]\\ncount=0: hold must be a number", 1},
+      {"--set unbalanced quote", kStage, Render("--set \"stage.1.hold='\""),
+       "--set stage.1.hold=': hold must be a number, not a string", 1},
+      {"--set whole stage", kStage, Render("--set 'stage.1={warp=\"ggx_ndf\", alpha_x=-1}'"),
+       "ggx_ndf: alpha_x = -1 is outside", 1},
+      {"unknown extension", kStage, "render scene.toml -o out.avi --size 64x64",
+       "-o out.avi: unknown video format", 1},
+      {"no extension", kStage, "render scene.toml -o out --size 64x64",
+       "-o out: unknown video format", 1},
+      {"output into a missing folder", kStage, "render scene.toml -o missing/out.mp4 --size 64x64",
+       "missing/out.mp4: the folder missing does not exist", 1},
+      {"output is a folder", kStage, "render scene.toml -o folder.mp4 --size 64x64",
+       "folder.mp4: is a folder", 1},
+      {"no such scene file", "", "render nowhere.toml -o out.mp4",
+       "nowhere.toml: no such scene file", 1},
+      {"no such built-in", "", "render cosine_hemisphre -o out.mp4",
+       "did you mean \"cosine_hemisphere\"?", 1},
+      {"a folder as scene", "", "render folder.mp4/ -o out.mp4", "is a folder, not a scene file",
+       1},
+      {"100000 frames at 4k", kStage,
+       "render scene.toml -o out.mp4 --quality 4k --set stage.1.hold=1700",
        "102000 frames of 3840x2160 with 1024 points are about", 1},
-      {"points times stages", "[points]\ncount = 4000000\n" + [] {
-         std::string s;
-         for (int i = 0; i < 50; ++i) s += kStage;
-         return s;
-       }(),
+      {"points times stages",
+       "[points]\ncount = 4000000\n" +
+           [] {
+             std::string s;
+             for (int i = 0; i < 50; ++i) s += kStage;
+             return s;
+           }(),
        Render(), "4000000 points through 50 stages need about", 1},
-      {"stage 0", kStage, "stage scene.toml --stage 0 -o still.png", "--stage 0: the scene has stages 1 to 1", 1},
-      {"stage by unknown name", kStage, "stage scene.toml --stage cube -o still.png", "--stage cube: no stage of this scene uses that warp", 1},
-      {"still with a video extension", kStage, "stage scene.toml --stage 1 -o still.mp4", "a still is .png or .svg", 1},
-      {"points into a missing folder", kStage, "stage scene.toml --stage 1 -o still.png --points missing/p.csv", "missing/p.csv: the folder missing does not exist", 1},
+      {"stage 0", kStage, "stage scene.toml --stage 0 -o still.png",
+       "--stage 0: the scene has stages 1 to 1", 1},
+      {"stage by unknown name", kStage, "stage scene.toml --stage cube -o still.png",
+       "--stage cube: no stage of this scene uses that warp", 1},
+      {"still with a video extension", kStage, "stage scene.toml --stage 1 -o still.mp4",
+       "a still is .png or .svg", 1},
+      {"points into a missing folder", kStage,
+       "stage scene.toml --stage 1 -o still.png --points missing/p.csv",
+       "missing/p.csv: the folder missing does not exist", 1},
   };
 }
 
@@ -187,7 +270,8 @@ void RunHostile(const std::vector<Hostile>& cases) {
       const fs::path& dir = dirs.back()->path;
       if (!c.scene.empty()) WriteFile(dir / "scene.toml", c.scene);
       fs::create_directory(dir / "folder.mp4");
-      results.push_back(std::async(std::launch::async, [&c, dir] { return RunWarpreel(c.args, dir); }));
+      results.push_back(
+          std::async(std::launch::async, [&c, dir] { return RunWarpreel(c.args, dir); }));
     }
     for (std::size_t j = 0; j < results.size(); ++j) {
       const Hostile& c = cases[batch + j];
@@ -215,8 +299,10 @@ pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, int out =
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  if (out >= 0) posix_spawn_file_actions_adddup2(&actions, out, 1);
-  else posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  if (out >= 0)
+    posix_spawn_file_actions_adddup2(&actions, out, 1);
+  else
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   if (posix_spawn(&pid, WARPREEL_BINARY, &actions, nullptr, argv.data(), environ) != 0) pid = -1;
@@ -224,7 +310,8 @@ pid_t Spawn(const std::vector<std::string>& args, const fs::path& log, int out =
   return pid;
 }
 
-/// The exit status of pid (128 + signal when killed), or -1 after timeout seconds (then it is killed).
+/// The exit status of pid (128 + signal when killed), or -1 after timeout seconds (then it is
+/// killed).
 int WaitFor(pid_t pid, double timeout) {
   auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   int status = 0;
@@ -243,7 +330,8 @@ int WaitFor(pid_t pid, double timeout) {
 std::uintmax_t TemporarySize(const fs::path& dir) {
   std::uintmax_t size = 0;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp") != std::string::npos) size = std::max(size, e.file_size());
+    if (e.path().filename().string().find(".tmp") != std::string::npos)
+      size = std::max(size, e.file_size());
   return size;
 }
 
@@ -255,8 +343,8 @@ void Interrupt(const std::vector<int>& signals) {
   fs::path out = dir.path / "out.mp4", log = dir.path / "log.txt";
   WriteFile(out, "precious");
   // Several seconds of preview: the last stage held for 20 s
-  pid_t pid = Spawn({"render", "cosine_hemisphere", "--quality", "preview", "--set", "stage.3.hold=20", "--quiet",
-                     "--threads", "2", "-o", out.string()},
+  pid_t pid = Spawn({"render", "cosine_hemisphere", "--quality", "preview", "--set",
+                     "stage.3.hold=20", "--quiet", "--threads", "2", "-o", out.string()},
                     log);
   REQUIRE(pid > 0);
   auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -285,7 +373,8 @@ struct SmallDisk {
   bool mounted = false;
   SmallDisk(const fs::path& at, const std::string& size) : dir(at) {
     fs::create_directories(dir);
-    std::string command = "mount -t tmpfs -o size=" + size + " tmpfs '" + dir.string() + "' 2>/dev/null";
+    std::string command =
+        "mount -t tmpfs -o size=" + size + " tmpfs '" + dir.string() + "' 2>/dev/null";
     mounted = ::geteuid() == 0 && std::system(command.c_str()) == 0;
   }
   ~SmallDisk() {
@@ -305,7 +394,9 @@ TEST_CASE("hostile flags get a message, exit 1 or 2 for bad usage, and no output
 
 TEST_CASE("files that are not TOML scenes are refused", "[robust]") {
   TempDir dir("notscene");
-  WriteFile(dir.path / "binary.toml", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10));
+  WriteFile(dir.path / "binary.toml", std::string("\x7f"
+                                                  "ELF\x02\x01\x01\0\0\0",
+                                                  10));
   WriteFile(dir.path / "latin1.toml", "title = \"caf\xe9\"\n" + kStage);
   WriteFile(dir.path / "bom.toml", "\xef\xbb\xbf" + kStage);  // a UTF-8 byte order mark is fine
   {
@@ -337,23 +428,29 @@ TEST_CASE("an unwritable folder is refused before rendering", "[robust]") {
   fs::path locked = dir.path / "locked";
   fs::create_directory(locked);
   // root ignores permission bits; the immutable attribute stops root too, where chattr works
-  bool is_locked = ::geteuid() == 0 ? std::system(("chattr +i '" + locked.string() + "' 2>/dev/null").c_str()) == 0
-                                    : (fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec), true);
+  bool is_locked =
+      ::geteuid() == 0
+          ? std::system(("chattr +i '" + locked.string() + "' 2>/dev/null").c_str()) == 0
+          : (fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec), true);
   if (!is_locked) {
     WARN("cannot make a folder unwritable here; skipped");
     return;
   }
   for (const char* out : {"locked/out.mp4", "locked/out.gif", "locked/out.y4m"}) {
-    CommandResult r = RunWarpreel("render scene.toml --size 64x64 --quiet -o " + std::string(out), dir.path);
+    CommandResult r =
+        RunWarpreel("render scene.toml --size 64x64 --quiet -o " + std::string(out), dir.path);
     INFO(r.output);
     CHECK(r.status == 1);
-    CHECK_THAT(r.output, Catch::StartsWith(std::string("error: ") + out + ": cannot write into the folder locked"));
+    CHECK_THAT(r.output, Catch::StartsWith(std::string("error: ") + out +
+                                           ": cannot write into the folder locked"));
   }
   CommandResult still = RunWarpreel("stage scene.toml --stage 1 -o locked/still.png", dir.path);
   CHECK(still.status == 1);
   CHECK_THAT(still.output, Catch::Contains("cannot write into the folder locked"));
-  if (::geteuid() == 0) std::system(("chattr -i '" + locked.string() + "'").c_str());
-  else fs::permissions(locked, fs::perms::owner_all);
+  if (::geteuid() == 0)
+    std::system(("chattr -i '" + locked.string() + "'").c_str());
+  else
+    fs::permissions(locked, fs::perms::owner_all);
   CHECK(fs::is_empty(locked));
 }
 
@@ -366,9 +463,11 @@ TEST_CASE("a full disk is an error naming the output, with nothing left behind",
   }
   for (const char* out : {"out.y4m", "out.mp4", "out.gif", "out.webm"}) {
     // Lossless H.264 and VP9, and a dithered GIF, outgrow 160 kB within a few seconds of frames
-    CommandResult r = RunWarpreel("render cosine_hemisphere --size 320x180 --fps 10 --crf 0 --preset ultrafast --quiet -o disk/" +
-                                      std::string(out),
-                                  dir.path);
+    CommandResult r = RunWarpreel(
+        "render cosine_hemisphere --size 320x180 --fps 10 --crf 0 --preset ultrafast --quiet -o "
+        "disk/" +
+            std::string(out),
+        dir.path);
     INFO(r.output);
     CHECK(r.status == 1);
     CHECK_THAT(r.output, Catch::StartsWith(std::string("error: disk/") + out + ": ") &&
@@ -378,23 +477,30 @@ TEST_CASE("a full disk is an error naming the output, with nothing left behind",
   }
   // A disk that is full already is refused before rendering
   WriteFile(disk.dir / "filler", std::string(150 << 10, 'x'));
-  CommandResult full = RunWarpreel("render cosine_hemisphere --quality draft --quiet -o disk/out.mp4", dir.path);
+  CommandResult full =
+      RunWarpreel("render cosine_hemisphere --quality draft --quiet -o disk/out.mp4", dir.path);
   CHECK(full.status == 1);
   CHECK_THAT(full.output, Catch::Contains("disk/out.mp4: the disk of disk is full"));
 }
 
 TEST_CASE("SIGINT or SIGTERM halfway leaves the old file and no temporary", "[robust]") {
-  SECTION("SIGINT") { Interrupt({SIGINT}); }
-  SECTION("SIGTERM") { Interrupt({SIGTERM}); }
-  SECTION("Ctrl-C twice ends at once, still without a temporary") { Interrupt({SIGINT, SIGINT}); }
+  SECTION("SIGINT") {
+    Interrupt({SIGINT});
+  }
+  SECTION("SIGTERM") {
+    Interrupt({SIGTERM});
+  }
+  SECTION("Ctrl-C twice ends at once, still without a temporary") {
+    Interrupt({SIGINT, SIGINT});
+  }
 }
 
 TEST_CASE("a closed pipe on stdout is a write error, not a signal", "[robust]") {
   TempDir dir("pipe");
   int fds[2];
   REQUIRE(::pipe2(fds, O_CLOEXEC) == 0);  // else the child holds the read end open itself
-  pid_t pid = Spawn({"render", "cosine_hemisphere", "--quality", "draft", "--quiet", "-o", "-"}, dir.path / "log.txt",
-                    fds[1]);
+  pid_t pid = Spawn({"render", "cosine_hemisphere", "--quality", "draft", "--quiet", "-o", "-"},
+                    dir.path / "log.txt", fds[1]);
   ::close(fds[1]);
   char header[16];
   CHECK(::read(fds[0], header, sizeof header) > 0);
@@ -406,14 +512,16 @@ TEST_CASE("a closed pipe on stdout is a write error, not a signal", "[robust]") 
   CHECK_THAT(message, Catch::StartsWith("error: ") && Catch::Contains("Broken pipe"));
 }
 
-TEST_CASE("MP4, GIF, PNG and SVG frames are byte-identical across runs and thread counts", "[robust]") {
+TEST_CASE("MP4, GIF, PNG and SVG frames are byte-identical across runs and thread counts",
+          "[robust]") {
   TempDir dir("determinism");
-  const std::string common = "render cosine_hemisphere --quality draft --size 160x90 --fps 5 --quiet ";
+  const std::string common =
+      "render cosine_hemisphere --quality draft --size 160x90 --fps 5 --quiet ";
   std::vector<std::string> gifs, mp4s;
   for (int threads : {1, 2, 3}) {
     std::string t = std::to_string(threads);
-    CommandResult r = RunWarpreel(common + "--threads " + t + " -o " + t + ".gif --png-frames png" + t +
-                                      " --svg-frames svg" + t,
+    CommandResult r = RunWarpreel(common + "--threads " + t + " -o " + t + ".gif --png-frames png" +
+                                      t + " --svg-frames svg" + t,
                                   dir.path);
     INFO(r.output);
     REQUIRE(r.status == 0);
@@ -445,21 +553,24 @@ TEST_CASE("MP4, GIF, PNG and SVG frames are byte-identical across runs and threa
 
 TEST_CASE("extreme sizes: 1 point, 1 frame, 16x16, a million-point still", "[robust]") {
   TempDir dir("extreme");
-  WriteFile(dir.path / "still.toml", "[points]\ncount = 1\n[[stage]]\nwarp = \"cosine_hemisphere\"\nhold = 0\n");
+  WriteFile(dir.path / "still.toml",
+            "[points]\ncount = 1\n[[stage]]\nwarp = \"cosine_hemisphere\"\nhold = 0\n");
   CommandResult one = RunWarpreel("render still.toml --size 16x16 --quiet -o one.mp4", dir.path);
   INFO(one.output);
   CHECK(one.status == 0);
   CHECK_THAT(one.output, Catch::StartsWith("wrote one.mp4: 1 frames, 16x16 at 60 fps"));
   for (const char* out : {"one.gif", "one.webm", "one.y4m"}) {
-    CommandResult r = RunWarpreel("render still.toml --size 16x16 --quiet -o " + std::string(out), dir.path);
+    CommandResult r =
+        RunWarpreel("render still.toml --size 16x16 --quiet -o " + std::string(out), dir.path);
     INFO(r.output);
     CHECK(r.status == 0);
   }
-  CommandResult tiny = RunWarpreel("render cosine_hemisphere --size 16x16 --fps 5 --count 1 --quiet -o tiny.mp4", dir.path);
+  CommandResult tiny = RunWarpreel(
+      "render cosine_hemisphere --size 16x16 --fps 5 --count 1 --quiet -o tiny.mp4", dir.path);
   INFO(tiny.output);
   CHECK(tiny.status == 0);
-  CommandResult million =
-      RunWarpreel("stage cosine_hemisphere --stage 3 --count 1000000 --size 320x180 -o million.png", dir.path);
+  CommandResult million = RunWarpreel(
+      "stage cosine_hemisphere --stage 3 --count 1000000 --size 320x180 -o million.png", dir.path);
   INFO(million.output);
   CHECK(million.status == 0);
   CHECK(fs::file_size(dir.path / "million.png") > 1000);

@@ -9,10 +9,16 @@
 namespace warpreel {
 namespace {
 
-bool Ascii(char c) { return static_cast<unsigned char>(c) < 0x80; }
-bool Space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+bool Ascii(char c) {
+  return static_cast<unsigned char>(c) < 0x80;
+}
+bool Space(char c) {
+  return c == ' ' || c == '\t' || c == '\r';
+}
 // Where toml++ ends a bare value (a number, a date, true): every character before it is classified
-bool EndsBareValue(char c) { return Space(c) || c == '\n' || c == ',' || c == ']' || c == '}' || c == '#'; }
+bool EndsBareValue(char c) {
+  return Space(c) || c == '\n' || c == ',' || c == ']' || c == '}' || c == '#';
+}
 
 /// Follows the text as toml++'s parser does, just far enough to know where strings are: a quote
 /// opens one only where a key or a value begins. Elsewhere toml++ reads on, classifying every
@@ -34,7 +40,9 @@ class Scanner {
         Advance();
         if (nesting_.empty()) expect_ = Expect::Key, header_ = false;
       } else if (!Ascii(c)) {
-        Fail("outside a quoted string; TOML allows non-ASCII characters only in strings and comments");
+        Fail(
+            "outside a quoted string; TOML allows non-ASCII characters only in strings and "
+            "comments");
       } else if (expect_ == Expect::Key) {
         Key(c);
       } else if (expect_ == Expect::Value) {
@@ -80,7 +88,8 @@ class Scanner {
     } else {
       // A bare value, classified up to its end
       while (i_ < text_.size() && !EndsBareValue(text_[i_])) {
-        if (!Ascii(text_[i_])) Fail("in a value; TOML allows non-ASCII characters only in strings and comments");
+        if (!Ascii(text_[i_]))
+          Fail("in a value; TOML allows non-ASCII characters only in strings and comments");
         Advance();
       }
       expect_ = Expect::After;
@@ -109,8 +118,10 @@ class Scanner {
   bool At(std::string_view s) const { return text_.substr(i_, s.size()) == s; }
 
   void Advance() {
-    if (text_[i_] == '\n') ++line_, column_ = 1;
-    else if ((static_cast<unsigned char>(text_[i_]) & 0xC0) != 0x80) ++column_;  // UTF-8 continuation bytes share a column
+    if (text_[i_] == '\n')
+      ++line_, column_ = 1;
+    else if ((static_cast<unsigned char>(text_[i_]) & 0xC0) != 0x80)
+      ++column_;  // UTF-8 continuation bytes share a column
     ++i_;
   }
 
@@ -131,8 +142,10 @@ class Scanner {
       }
       if (basic && c == '\\') {
         Advance();
-        if (multiline) LineEndingBackslash();
-        else if (i_ < text_.size() && text_[i_] != '\n') Advance();
+        if (multiline)
+          LineEndingBackslash();
+        else if (i_ < text_.size() && text_[i_] != '\n')
+          Advance();
         continue;
       }
       Advance();
@@ -155,7 +168,9 @@ class Scanner {
 
   /// "U+03B8" for the UTF-8 sequence at i_, or "byte 0xff" when it is not UTF-8.
   std::string CodePoint() const {
-    auto byte = [&](std::size_t k) { return static_cast<unsigned char>(k < text_.size() ? text_[k] : 0); };
+    auto byte = [&](std::size_t k) {
+      return static_cast<unsigned char>(k < text_.size() ? text_[k] : 0);
+    };
     unsigned lead = byte(i_);
     int length = lead >= 0xF0 && lead < 0xF8 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 ? 2 : 0;
     unsigned code = length ? lead & (0x7F >> length) : 0;
@@ -178,6 +193,8 @@ class Scanner {
 
 }  // namespace
 
-void RejectUnsafeToml(std::string_view text, const std::string& source) { Scanner(text, source).Run(); }
+void RejectUnsafeToml(std::string_view text, const std::string& source) {
+  Scanner(text, source).Run();
+}
 
 }  // namespace warpreel

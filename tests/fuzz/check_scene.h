@@ -27,7 +27,8 @@ inline void CheckScene(const Scene& scene) {
     Timeline timeline(panel);
     for (double t : {0.0, duration / 3, duration, duration + 1}) {
       TimelineState s = timeline.at(t);
-      if (s.a < 0 || s.b < 0 || s.b >= static_cast<int>(panel.stages.size()) || !(s.s >= 0 && s.s <= 1))
+      if (s.a < 0 || s.b < 0 || s.b >= static_cast<int>(panel.stages.size()) ||
+          !(s.s >= 0 && s.s <= 1))
         Broken("timeline state out of range");
     }
     for (const Stage& stage : panel.stages) {
@@ -38,14 +39,16 @@ inline void CheckScene(const Scene& scene) {
     }
   }
   // Push a few points through every stage: the warps must accept every parameter that validated
-  PointSet points = scene.pattern == Pattern::Explicit
-                        ? ExplicitPoints(scene.explicit_u, scene.dimension)
-                        : GeneratePoints(scene.pattern, std::min(scene.count, 16), scene.dimension, scene.seed);
+  PointSet points =
+      scene.pattern == Pattern::Explicit
+          ? ExplicitPoints(scene.explicit_u, scene.dimension)
+          : GeneratePoints(scene.pattern, std::min(scene.count, 16), scene.dimension, scene.seed);
   for (const Panel& panel : scene.panels)
     for (const Stage& stage : panel.stages)
       for (int i = 0; i < std::min(points.size(), 16); ++i) {
         Vec3 x = stage.warp->sample(std::span<const double>(points.point(i), 4), stage.params);
-        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) Broken("a warp gave a non-finite sample");
+        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+          Broken("a warp gave a non-finite sample");
       }
 }
 

@@ -46,8 +46,10 @@ ids = [1, 2, 3]
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<std::string> sets(1);
   for (std::size_t i = 0; i < size; ++i) {
-    if (data[i] != 0) sets.back() += static_cast<char>(data[i]);
-    else if (sets.size() < 4) sets.emplace_back();
+    if (data[i] != 0)
+      sets.back() += static_cast<char>(data[i]);
+    else if (sets.size() < 4)
+      sets.emplace_back();
   }
   try {
     warpreel::fuzz::CheckScene(warpreel::ParseScene(kScene, "scene.toml", "scene", sets));
