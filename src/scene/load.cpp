@@ -1,8 +1,13 @@
 // Finding a scene (file or built-in), reading it safely, and applying --set overrides.
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <unistd.h>
 
 #include "math/names.h"
 #include "scene/builtin.h"
@@ -17,6 +22,7 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
 namespace {
 
 constexpr std::size_t kMaxSceneBytes = 64 << 20;
+constexpr int kPipeWaitMs = 10'000;
 
 // The 0-based element a 1-based --set index names in array.
 std::size_t ArrayIndex(const toml::array& array, const std::string& part, const std::string& walked,
@@ -120,17 +126,33 @@ void ApplySet(toml::table& root, const std::string& raw) {
 std::string ReadSceneFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw UserError(fmt::format("{}: is a folder, not a scene file", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UserError(fmt::format("{}: cannot open the scene file", path.string()));
+  // A pipe, a FIFO or a device is read as it arrives, but never waited on for ever: a FIFO that no
+  // one writes would otherwise hang the open itself
+  bool regular = std::filesystem::is_regular_file(path, ec);
+  struct File {
+    int fd;
+    ~File() { if (fd >= 0) ::close(fd); }
+  } file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | (regular ? 0 : O_NONBLOCK))};
+  int fd = file.fd;
+  if (fd < 0) throw UserError(fmt::format("{}: cannot open the scene file: {}", path.string(), std::strerror(errno)));
   std::string text;
   char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    if (!regular) {
+      pollfd ready{fd, POLLIN, 0};
+      if (::poll(&ready, 1, kPipeWaitMs) == 0)
+        throw UserError(fmt::format("{}: nothing arrived for {} s; is anything writing to it?", path.string(),
+                                    kPipeWaitMs / 1000));
+    }
+    ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    if (n < 0) throw UserError(fmt::format("{}: cannot read the scene file: {}", path.string(), std::strerror(errno)));
+    if (n == 0) return text;
+    text.append(buffer, static_cast<std::size_t>(n));
     if (text.size() > kMaxSceneBytes)
       throw UserError(fmt::format("{}: larger than {} MB; a scene file is a few lines of TOML", path.string(),
                                   kMaxSceneBytes >> 20));
   }
-  return text;
 }
 
 }  // namespace
