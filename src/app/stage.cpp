@@ -74,7 +74,15 @@ void Draw(const Scene& single, int k, const FrameSize& size, const std::string& 
     still.Write(ToSvg(list));
   } else {
     Rasterizer rasterizer;
-    WritePng(rasterizer.draw(list), still.temp_path());
+    try {
+      WritePng(rasterizer.draw(list), still.temp_path());
+    } catch (const std::runtime_error& e) {
+      // Cairo's reason without the temporary's name, which the user never sees
+      std::string reason = e.what();
+      std::size_t colon = reason.rfind(": ");
+      throw UserError(fmt::format("{}: cannot write the PNG: {} (is the disk full?)", still.path(),
+                                  colon == std::string::npos ? reason : reason.substr(colon + 2)));
+    }
   }
   if (csv) {
     // The CSV holds the stage's samples at its final parameters, in the warp's own domain
