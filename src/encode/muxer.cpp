@@ -51,6 +51,13 @@ StreamMuxer::StreamMuxer(const StreamSpec& spec) : path_(spec.path), packet_(av:
               fmt::format("opening {} for writing", spec.path));
   av::Check(avformat_write_header(format_.get(), nullptr),
             fmt::format("writing the header of {}", spec.path));
+  open_ = true;
+}
+
+StreamMuxer::~StreamMuxer() {
+  // A file abandoned on an error still gets its trailer, whose bytes go nowhere useful: FFmpeg 5's
+  // GIF muxer frees the packet it holds back only there (LeakSanitizer found it on a full disk)
+  if (open_) av_write_trailer(format_.get());
 }
 
 void StreamMuxer::Send(AVFrame* frame) {
@@ -62,6 +69,7 @@ void StreamMuxer::Send(AVFrame* frame) {
 void StreamMuxer::Finish() {
   av::Check(avcodec_send_frame(codec_.get(), nullptr), "flushing the encoder");
   Drain();
+  open_ = false;
   av::Check(av_write_trailer(format_.get()), fmt::format("finishing {}", path_));
   av::Check(avio_closep(&format_->pb), fmt::format("closing {}", path_));
 }

@@ -29,6 +29,9 @@ class StreamMuxer {
  public:
   /// Opens the encoder, the file and writes the header; throws EncodeError.
   explicit StreamMuxer(const StreamSpec& spec);
+  ~StreamMuxer();
+  StreamMuxer(const StreamMuxer&) = delete;
+  StreamMuxer& operator=(const StreamMuxer&) = delete;
   /// Encodes the next frame (its pts is set here) and writes the packets that come out.
   void Send(AVFrame* frame);
   /// Flushes the encoder, writes the trailer and closes the file.
@@ -47,6 +50,7 @@ class StreamMuxer {
   av::PacketPtr packet_;
   AVStream* stream_ = nullptr;
   std::int64_t next_pts_ = 0;
+  bool open_ = false;  ///< the header is written and the trailer is not
 };
 
 }  // namespace warpreel
