@@ -198,10 +198,12 @@ struct GgxVndf {
     return {u.x, u.y, 0, 0};
   }
   static std::string Validate(const WarpParams& params) {
+    // Bounded above too: normalizing (0, 0, 1e300) overflows to a zero vector (1e20 in float)
     double len = glm::length(params.wi);
-    if (!(len > 1e-9) || !(params.wi.z > 0))
-      return fmt::format("wi = ({}, {}, {}) must be a direction above the surface (wi.z > 0)",
-                         params.wi.x, params.wi.y, params.wi.z);
+    if (!(len > 1e-9 && len < 1e9) || !(params.wi.z > 0))
+      return fmt::format(
+          "wi = ({}, {}, {}) must be a direction above the surface (wi.z > 0), of length 1e-9 to 1e9",
+          params.wi.x, params.wi.y, params.wi.z);
     return {};
   }
 };
