@@ -235,7 +235,9 @@ std::vector<Hostile> HostileFlags() {
              for (int i = 0; i < 50; ++i) s += kStage;
              return s;
            }(),
-       Render(), "4000000 points through 50 stages need about", 1},
+       Render(), "4000000 points through 50 stages at 64x64 need about", 1},
+      {"8192x8192 video", kStage, "render scene.toml -o out.mp4 --size 8192x8192",
+       "1024 points through 1 stage at 8192x8192 need about 15.", 1},
       {"stage 0", kStage, "stage scene.toml --stage 0 -o still.png",
        "--stage 0: the scene has stages 1 to 1", 1},
       {"stage by unknown name", kStage, "stage scene.toml --stage cube -o still.png",

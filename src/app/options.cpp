@@ -87,7 +87,7 @@ FrameSize ResolveFrameSize(const FrameOptions& options) {
   return size;
 }
 
-double EstimateMemory(const Scene& scene, const FrameSize& size, int threads) {
+double EstimateMemory(const Scene& scene, const FrameSize& size, int threads, bool video) {
   double stages = 0;
   for (const Panel& panel : scene.panels) stages += static_cast<double>(panel.stages.size());
   double points = scene.count;
@@ -95,16 +95,19 @@ double EstimateMemory(const Scene& scene, const FrameSize& size, int threads) {
   // point, twice while sorted, its ARGB32 image and 3 converted frames (3 bytes a pixel at most)
   double uniforms = points * 32, samples = points * stages * 24;
   double per_thread = points * 56 + 13.0 * size.width * size.height;
-  return uniforms + samples + per_thread * threads;
+  // x264 at preset medium peaks near 200 bytes a pixel (1.9 GB at 4k, measured), VP9 below that
+  double encoder = video ? 200.0 * size.width * size.height : 0;
+  return uniforms + samples + per_thread * threads + encoder;
 }
 
-void CheckMemory(const Scene& scene, const FrameSize& size, int threads, bool allow_huge) {
-  double bytes = EstimateMemory(scene, size, threads);
+void CheckMemory(const Scene& scene, const FrameSize& size, int threads, bool video, bool allow_huge) {
+  double bytes = EstimateMemory(scene, size, threads, video);
   if (bytes > kHugeBytes && !allow_huge) {
     std::size_t stages = 0;
     for (const Panel& panel : scene.panels) stages += panel.stages.size();
-    throw UserError(fmt::format("{} points through {} stages need about {:.1f} GB of memory; pass --allow-huge to insist",
-                                scene.count, stages, bytes / 1e9));
+    throw UserError(fmt::format("{} points through {} stage{} at {}x{} need about {:.1f} GB of memory; pass "
+                                "--allow-huge to insist",
+                                scene.count, stages, stages == 1 ? "" : "s", size.width, size.height, bytes / 1e9));
   }
 }
 

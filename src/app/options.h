@@ -36,11 +36,12 @@ struct FrameSize {
 /// The preset's size and fps with --size/--fps applied; throws UserError on bad values.
 FrameSize ResolveFrameSize(const FrameOptions& options);
 
-/// Bytes a render holds at once: the uniforms, every stage's samples, and per worker thread the
-/// dots of a frame being composed and the frames waiting for the encoder.
-double EstimateMemory(const Scene& scene, const FrameSize& size, int threads);
+/// Bytes a render holds at once: the uniforms, every stage's samples, per worker thread the dots
+/// of a frame being composed and the frames waiting for the encoder, and the encoder's own
+/// frames (its lookahead) when a video is written.
+double EstimateMemory(const Scene& scene, const FrameSize& size, int threads, bool video);
 /// Refuses, naming the estimate, a render that would need more memory than is sane, unless
 /// allow_huge.
-void CheckMemory(const Scene& scene, const FrameSize& size, int threads, bool allow_huge);
+void CheckMemory(const Scene& scene, const FrameSize& size, int threads, bool video, bool allow_huge);
 
 }  // namespace warpreel

@@ -32,11 +32,11 @@ struct RenderOptions {
   bool quiet = false;
 };
 
-// One core's speed, measured on the CI machine: about 1e7 pixels/s through the raster and x264,
-// and 3e5 dots/s through compose and raster. Beyond kHugeSeconds of one core's work a render
-// takes hours; it is refused unless --allow-huge.
-constexpr double kSecondsPerPixel = 1.2e-7, kSecondsPerDot = 4e-6;
-constexpr double kHugeSeconds = 3e4;
+// One core's speed, measured: about 5e7 pixels/s through the raster and the encoder (x264 at 4k
+// 6e7, VP9 3e7) and 2.5e6 dots/s through compose and raster. Beyond kHugeSeconds of one core's
+// work (100000 frames at 4k are 4.6 hours) a render is refused unless --allow-huge.
+constexpr double kSecondsPerPixel = 2e-8, kSecondsPerDot = 4e-7;
+constexpr double kHugeSeconds = 1e4;
 // Frame numbers are ints: a scene this long is a mistake in any case.
 constexpr double kMaxFrames = 1e8;
 
@@ -118,7 +118,7 @@ int Run(const RenderOptions& o) {
                                 last - first, size.width, size.height, scene.count, work / 3600));
   unsigned hw = std::thread::hardware_concurrency();
   int threads = o.threads > 0 ? o.threads : static_cast<int>(hw ? std::min(hw, 8u) : 2u);
-  CheckMemory(scene, size, threads, o.scene.allow_huge);
+  CheckMemory(scene, size, threads, format.has_value(), o.scene.allow_huge);
   if (!o.svg_dir.empty()) PrepareFolder(o.svg_dir, "--svg-frames");
   if (!o.png_dir.empty()) PrepareFolder(o.png_dir, "--png-frames");
 
@@ -146,7 +146,7 @@ int Run(const RenderOptions& o) {
   } catch (const EncodeError& e) {
     throw UserError(EncodeMessage(e, temp ? temp->temp_path() : std::string(), output));
   } catch (const std::bad_alloc&) {
-    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(scene, size, threads) / 1e9));
+    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(scene, size, threads, format.has_value()) / 1e9));
   }
   if (temp) temp->Commit();
 

@@ -109,7 +109,7 @@ int Run(const StageOptions& o) {
   std::string output = o.output.empty() ? fmt::format("{}_stage{}.png", scene.name, k + 1) : o.output;
   std::string ext = std::filesystem::path(output).extension().string();
   if (ext != ".png" && ext != ".svg") throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
-  CheckMemory(single, size, 1, o.scene.allow_huge);
+  CheckMemory(single, size, 1, false, o.scene.allow_huge);
 
   // Both outputs are checked before drawing and appear together, or neither does
   InstallInterruptHandlers();
@@ -119,7 +119,7 @@ int Run(const StageOptions& o) {
   try {
     Draw(single, k, size, ext, still, csv ? &*csv : nullptr);
   } catch (const std::bad_alloc&) {
-    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(single, size, 1) / 1e9));
+    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(single, size, 1, false) / 1e9));
   }
   ThrowIfInterrupted();
   still.Commit();
