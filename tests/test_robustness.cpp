@@ -137,6 +137,8 @@ std::vector<Hostile> HostileScenes() {
       {"empty file", "\n", Render(), "the scene has no [[stage]]", 1},
       {"comments only", "# nothing here\n", Render(), "the scene has no [[stage]]", 1},
       {"empty stage list", "stage = []\n", Render(), "scene.toml:1:9: the stage list is empty", 1},
+      {"[stage] with one bracket", "[stage]\nwarp = \"square\"\n", Render(),
+       "scene.toml:1:1: write [[stage]] (or [[panel.stage]]) with two brackets", 1},
       {"stage list of numbers", "stage = [1, 2]\n", Render(),
        "scene.toml:1:10: a stage must be a table, not an integer", 1},
       {"stage and panel", kStage + "[[panel]]\n", Render(),
@@ -244,6 +246,8 @@ std::vector<Hostile> HostileFlags() {
        "--stage cube: no stage of this scene uses that warp", 1},
       {"still with a video extension", kStage, "stage scene.toml --stage 1 -o still.mp4",
        "a still is .png or .svg", 1},
+      {"--png-frames into a file", kStage, Render("--png-frames scene.toml"),
+       "--png-frames scene.toml: cannot create the folder", 1},
       {"points into a missing folder", kStage,
        "stage scene.toml --stage 1 -o still.png --points missing/p.csv",
        "missing/p.csv: the folder missing does not exist", 1},
@@ -446,6 +450,10 @@ TEST_CASE("an unwritable folder is refused before rendering", "[robust]") {
     CHECK_THAT(r.output, Catch::StartsWith(std::string("error: ") + out +
                                            ": cannot write into the folder locked"));
   }
+  CommandResult frames =
+      RunWarpreel("render scene.toml --size 64x64 --quiet --png-frames locked", dir.path);
+  CHECK(frames.status == 1);
+  CHECK_THAT(frames.output, Catch::Contains("cannot write into the folder locked"));
   CommandResult still = RunWarpreel("stage scene.toml --stage 1 -o locked/still.png", dir.path);
   CHECK(still.status == 1);
   CHECK_THAT(still.output, Catch::Contains("cannot write into the folder locked"));

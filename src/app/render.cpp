@@ -79,6 +79,9 @@ void PrepareFolder(const std::string& dir, const char* flag) {
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw UserError(fmt::format("{} {}: cannot create the folder: {}", flag, dir, ec.message()));
+  // A frame's temporary, made and removed now: an unwritable or full folder is found before the
+  // render, not at its first frame
+  TempOutput probe((std::filesystem::path(dir) / "frame_00000").string());
 }
 
 int Run(const RenderOptions& o) {

@@ -142,6 +142,7 @@ Stage StageAt(const toml::node& node) {
 
 std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& owner) {
   std::vector<Stage> stages;
+  if (node.is_table()) FailAt(node.source(), "write [[stage]] (or [[panel.stage]]) with two brackets: stages are a list of tables");
   const toml::array& list = ArrayAt(node, "stage");
   if (list.size() > kMaxStages) FailAt(owner, "{} stages are more than the {} a scene may have", list.size(), kMaxStages);
   for (const toml::node& s : list) stages.push_back(StageAt(s));
