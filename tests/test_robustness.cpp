@@ -505,6 +505,29 @@ TEST_CASE("SIGINT or SIGTERM halfway leaves the old file and no temporary", "[ro
   }
 }
 
+TEST_CASE("the temporary of a run killed outright is removed by the next run", "[robust]") {
+  TempDir dir("killed");
+  fs::path out = dir.path / "out.mp4";
+  pid_t pid = Spawn({"render", "cosine_hemisphere", "--quality", "preview", "--set",
+                     "stage.3.hold=20", "--quiet", "-o", out.string()},
+                    dir.path / "log.txt");
+  REQUIRE(pid > 0);
+  auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (TemporarySize(dir.path) < 4096 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, SIGKILL);  // as the OOM killer would: no handler runs
+  CHECK(WaitFor(pid, 30) == 128 + SIGKILL);
+  CHECK(TemporarySize(dir.path) >= 4096);
+  CommandResult again =
+      RunWarpreel("render cosine_hemisphere --size 64x64 --fps 5 --quiet -o out.mp4", dir.path);
+  INFO(again.output);
+  CHECK(again.status == 0);
+  for (const auto& e : fs::directory_iterator(dir.path)) {
+    INFO(e.path());
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  }
+}
+
 TEST_CASE("a closed pipe on stdout is a write error, not a signal", "[robust]") {
   TempDir dir("pipe");
   int fds[2];

@@ -139,6 +139,21 @@ void TempOutput::Write(const std::string& bytes) const {
   if (!f) throw UserError(fmt::format("{}: write failed (is the disk full?)", path_));
 }
 
+void RemoveStaleTemporaries(const std::string& output) {
+  std::filesystem::path path(output);
+  std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  std::string prefix = fmt::format(".{}.tmp-", path.filename().string());
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    std::error_code ignored;
+    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove(it->path(), ignored);
+  }
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   TempOutput out(path);
   out.Write(bytes);

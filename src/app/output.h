@@ -32,6 +32,10 @@ bool Interrupted();
 /// Throws UserError("interrupted") when a signal arrived.
 void ThrowIfInterrupted();
 
+/// Removes the temporaries of output left by runs that were killed outright (SIGKILL, the OOM
+/// killer, a power cut): those whose pid is no longer a live process.
+void RemoveStaleTemporaries(const std::string& output);
+
 /// Writes bytes to path atomically (temporary + rename).
 void WriteFileAtomically(const std::string& path, const std::string& bytes);
 

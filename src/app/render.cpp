@@ -128,7 +128,10 @@ int Run(const RenderOptions& o) {
   InstallInterruptHandlers();
   bool to_stdout = output == "-";
   std::unique_ptr<TempOutput> temp;
-  if (format && !to_stdout) temp = std::make_unique<TempOutput>(output);
+  if (format && !to_stdout) {
+    RemoveStaleTemporaries(output);
+    temp = std::make_unique<TempOutput>(output);
+  }
 
   RenderJob job;
   job.scene = &scene;

@@ -113,6 +113,7 @@ int Run(const StageOptions& o) {
 
   // Both outputs are checked before drawing and appear together, or neither does
   InstallInterruptHandlers();
+  RemoveStaleTemporaries(output);
   TempOutput still(output);
   std::optional<TempOutput> csv;
   if (!o.points.empty()) csv.emplace(o.points);
