@@ -1,6 +1,11 @@
 // End to end: the commands of the README, run as a user would, and their outputs reopened.
 #include <catch2/catch.hpp>
 
+#include <cairo.h>
+
+#include <cstdint>
+#include <cstring>
+
 #include "cli.h"
 #include "encode/probe.h"
 
@@ -70,6 +75,40 @@ TEST_CASE("stage writes a still and the points of the cosine stage", "[cli]") {
   CommandResult by_name = RunWarpreel("stage cosine_hemisphere --stage cosine_hemisphre -o x.png", dir.path);
   CHECK(by_name.status == 1);
   CHECK_THAT(by_name.output, Catch::Contains("did you mean \"cosine_hemisphere\""));
+}
+
+TEST_CASE("stage --histogram draws the chi-square histogram and the pdf beside the still", "[cli]") {
+  TempDir dir("stage-histogram");
+  CommandResult r = RunWarpreel("stage cosine_hemisphere --stage 3 --size 320x240 --histogram -o h.png", dir.path);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("800x240") && Catch::Contains("chi-square") && Catch::Contains(": pass"));
+  std::string path = (dir.path / "h.png").string();
+  cairo_surface_t* png = cairo_image_surface_create_from_png(path.c_str());
+  REQUIRE(cairo_surface_status(png) == CAIRO_STATUS_SUCCESS);
+  // The still keeps its size; the two maps take two heights to its right
+  CHECK(cairo_image_surface_get_width(png) == 800);
+  CHECK(cairo_image_surface_get_height(png) == 240);
+  const unsigned char* data = cairo_image_surface_get_data(png);
+  int stride = cairo_image_surface_get_stride(png);
+  std::uint32_t background;
+  std::memcpy(&background, data + 2 * stride + 4 * 2, 4);
+  int drawn = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 330; x < 800; ++x) {
+      std::uint32_t pixel;
+      std::memcpy(&pixel, data + y * stride + 4 * x, 4);
+      drawn += pixel != background;
+    }
+  cairo_surface_destroy(png);
+  CHECK(drawn > 470 * 240 / 4);
+
+  // The naive barycentric map is drawn with its verdict: it fails, as it should
+  CommandResult naive = RunWarpreel("stage triangle --panel 2 --stage 2 --size 320x240 --histogram -o n.svg", dir.path);
+  INFO(naive.output);
+  REQUIRE(naive.status == 0);
+  CHECK_THAT(naive.output, Catch::Contains("triangle_barycentric_naive") && Catch::Contains(": FAIL"));
+  CHECK_THAT(ReadFile(dir.path / "n.svg"), Catch::Contains("width=\"800\""));
 }
 
 TEST_CASE("an existing file survives a failed render", "[cli]") {

@@ -188,6 +188,30 @@ TEST_CASE("grid coordinates round-trip for every domain", "[stats]") {
   }
 }
 
+TEST_CASE("a triangle's grid frame holds it at half the rectangle, p bottom left when it can", "[stats]") {
+  auto rectangle_area = [](const GridMap& map) {
+    return (map.axes[0].hi - map.axes[0].lo) * (map.axes[1].hi - map.axes[1].lo);
+  };
+  WarpParams seed;  // r projects inside p -> q: the frame is the scene's own, p at the origin
+  GridMap map = MakeGridMap(Domain::Triangle, seed);
+  CHECK(glm::length(map.origin - seed.p) < 1e-12);
+  CHECK(glm::dot(map.e1, glm::normalize(seed.q - seed.p)) > 1 - 1e-12);
+  Vec3 to_r = map.ToAxes(seed.r);
+  CHECK(to_r.y > 0);
+  double area = 0.5 * glm::length(glm::cross(seed.q - seed.p, seed.r - seed.p));
+  CHECK(rectangle_area(map) == Approx(2 * area).epsilon(1e-12));
+
+  WarpParams obtuse;  // r beyond q: the longest edge, p -> r, is the base instead
+  obtuse.p = Vec3(0, 0, 0), obtuse.q = Vec3(1, 0, 0), obtuse.r = Vec3(3, 1, 0);
+  map = MakeGridMap(Domain::Triangle, obtuse);
+  area = 0.5 * glm::length(glm::cross(obtuse.q - obtuse.p, obtuse.r - obtuse.p));
+  CHECK(rectangle_area(map) == Approx(2 * area).epsilon(1e-12));
+  for (const Vec3& v : {obtuse.p, obtuse.q, obtuse.r}) {
+    Vec3 a = map.ToAxes(v);
+    CHECK(a.y >= -1e-12);
+  }
+}
+
 TEST_CASE("the naive barycentric triangle map is rejected", "[stats]") {
   const Warp* naive = FindWarp("triangle_barycentric_naive");
   if (!naive) {

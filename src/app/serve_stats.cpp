@@ -93,11 +93,14 @@ DrawList HistogramDrawList(const ViewedStage& v, const StageStats& stats, int wi
   float px = static_cast<float>(width) / 1920.0f;
   const Rgba text{0.86f, 0.88f, 0.92f, 1}, dim{0.62f, 0.66f, 0.72f, 1};
   std::string verdict = std::isfinite(r.p_value) ? fmt::format("p = {:.3g}", r.p_value) : r.reason;
-  list.items.emplace_back(
-      Text{Vec2f(width / 2.0f, 52 * px),
-           fmt::format("stage {}: {}  {}   χ² = {:.1f}, {} dof   {}", v.stage + 1, r.warp, r.params,
-                       r.statistic, r.dof, verdict),
-           32 * px, text, TextAnchor::Center, true});
+  // Two lines: a triangle's vertices alone fill a narrow picture's width
+  list.items.emplace_back(Text{Vec2f(width / 2.0f, 46 * px),
+                               fmt::format("stage {}: {}   χ² = {:.1f}, {} dof   {}", v.stage + 1,
+                                           r.warp, r.statistic, r.dof, verdict),
+                               32 * px, text, TextAnchor::Center, true});
+  if (!r.params.empty())
+    list.items.emplace_back(
+        Text{Vec2f(width / 2.0f, 84 * px), r.params, 24 * px, dim, TextAnchor::Center, false});
   if (h.size() <= 1 || h.observed.size() != h.expected.size()) return list;
 
   // Cube and space grids are summed along their third axis: what the eye can read is a map
@@ -113,7 +116,7 @@ DrawList HistogramDrawList(const ViewedStage& v, const StageStats& stats, int wi
                         *std::max_element(expected.begin(), expected.end()));
   if (!(top > 0)) top = 1;
 
-  float margin = 90 * px, gap = 110 * px, header = 140 * px, footer = 70 * px;
+  float margin = 90 * px, gap = 110 * px, header = 140 * px, footer = 90 * px;
   float cell = std::min((width - 2 * margin - gap) / 2 / nx, (height - header - footer) / ny);
   float map_w = cell * nx, map_h = cell * ny;
   float x0 = (width - 2 * map_w - gap) / 2, y0 = header + (height - header - footer - map_h) / 2;

@@ -1,6 +1,8 @@
 // warpreel stage: one stage as a still (PNG or SVG) and its points as CSV.
 #include <filesystem>
 #include <optional>
+#include <type_traits>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -12,6 +14,8 @@
 #include "render/compose.h"
 #include "render/raster.h"
 #include "render/svg.h"
+#include "app/serve_stats.h"
+#include "stats/chi2.h"
 
 namespace warpreel {
 namespace {
@@ -23,6 +27,7 @@ struct StageOptions {
   int panel = 1;
   std::string output;
   std::string points;
+  bool histogram = false;
 };
 
 int StageIndex(const Panel& panel, const std::string& which) {
@@ -64,12 +69,62 @@ std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::ve
   return csv;
 }
 
-// Draws stage k of the scene's only panel into still, and its points into csv when given.
-void Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext, TempOutput& still, TempOutput* csv) {
-  const Stage& stage = single.panels[0].stages[k];
-  StageCache cache(single);
+// The items of from drawn into into, moved right by dx pixels.
+void AppendShifted(DrawList& into, DrawList from, float dx) {
+  Vec2f d(dx, 0.0f);
+  for (DrawItem& item : from.items) {
+    std::visit(
+        [&](auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, DotBatch>) {
+            for (Dot& dot : v.dots) dot.p += d;
+          } else if constexpr (std::is_same_v<T, Polyline>) {
+            for (Vec2f& q : v.points) q += d;
+          } else if constexpr (std::is_same_v<T, Rect>) {
+            v.p0 += d, v.p1 += d;
+          } else {
+            v.p += d;
+          }
+        },
+        item);
+    into.items.push_back(std::move(item));
+  }
+}
+
+// The still, and with --histogram a chi-square test of the stage's warp at the still's
+// parameters: its histogram and the integrated pdf drawn to the right, 2 heights wide.
+DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k, const FrameSize& size,
+                            std::optional<ChiSquareResult>* verdict) {
   Composer composer(cache, size.width, size.height);
   DrawList list = composer.still(0, k);
+  if (!verdict) return list;
+  const Stage& stage = single.panels[0].stages[k];
+  ViewedStage viewed;
+  viewed.stage = k;
+  viewed.data = &stage;
+  viewed.params = ParamsAt(stage, (k == 0 ? 0.0 : stage.transition) + stage.hold);
+  StageStats stats;
+  ChiSquareOptions options;
+  options.samples = kServeChiSquareSamples;
+  stats.result = ChiSquareTest(*stage.warp, viewed.params, options, &stats.histogram);
+  *verdict = stats.result;
+  int hist_width = 2 * size.height;
+  DrawList side = HistogramDrawList(viewed, stats, hist_width, size.height);
+  // A 1 px divider, so the two pictures read as two
+  list.items.emplace_back(Rect{Vec2f(static_cast<float>(size.width), 0.0f),
+                               Vec2f(static_cast<float>(size.width) + 1.0f, static_cast<float>(size.height)),
+                               Rgba{0.25f, 0.27f, 0.31f, 1}});
+  AppendShifted(list, std::move(side), static_cast<float>(size.width));
+  list.width = size.width + hist_width;
+  return list;
+}
+
+// Draws stage k of the scene's only panel into still, and its points into csv when given.
+void Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext, TempOutput& still, TempOutput* csv,
+          std::optional<ChiSquareResult>* verdict) {
+  const Stage& stage = single.panels[0].stages[k];
+  StageCache cache(single);
+  DrawList list = StillWithHistogram(single, cache, k, size, verdict);
   if (ext == ".svg") {
     still.Write(ToSvg(list));
   } else {
@@ -117,8 +172,9 @@ int Run(const StageOptions& o) {
   TempOutput still(output);
   std::optional<TempOutput> csv;
   if (!o.points.empty()) csv.emplace(o.points);
+  std::optional<ChiSquareResult> verdict;
   try {
-    Draw(single, k, size, ext, still, csv ? &*csv : nullptr);
+    Draw(single, k, size, ext, still, csv ? &*csv : nullptr, o.histogram ? &verdict : nullptr);
   } catch (const std::bad_alloc&) {
     throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(single, size, 1, false) / 1e9));
   }
@@ -126,7 +182,14 @@ int Run(const StageOptions& o) {
   still.Commit();
   if (csv) csv->Commit();
   std::string also = csv ? fmt::format(" and {} ({} points)", o.points, single.count) : "";
-  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), size.width, size.height,
+  int width = size.width + (o.histogram ? 2 * size.height : 0);
+  if (verdict) {
+    const ChiSquareResult& r = *verdict;
+    bool expected = r.passed != stage.warp->expected_to_fail_check();
+    also += fmt::format("; chi-square {:.1f} on {} dof, p = {:.3g}: {}{}", r.statistic, r.dof, r.p_value,
+                        r.passed ? "pass" : "FAIL", expected ? "" : " (unexpected)");
+  }
+  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), width, size.height,
              also);
   return 0;
 }
@@ -142,6 +205,9 @@ void AddStageCommand(CLI::App& root, CommandRun& run) {
   cmd->add_option("--panel", o->panel, "panel number (from 1) for scenes with panels")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "the still: .png or .svg (default <scene>_stage<K>.png)");
   cmd->add_option("--points", o->points, "write the stage's points as CSV: id,u1,u2[,u3,u4],x,y[,z]")->type_name("OUT.csv");
+  cmd->add_flag("--histogram", o->histogram,
+                 "beside the still, a chi-square test of the stage's warp: the histogram of independent samples "
+                 "and the pdf integrated over each cell, on one colour scale");
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 

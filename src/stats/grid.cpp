@@ -21,14 +21,19 @@ GridAxis UnboundedAxis(std::string_view name, GridAxis::Scale scale) {
   return {scale, 0, 0, name};
 }
 
-/// The triangle's plane frame: e1 along the longest edge, so that the opposite vertex projects
-/// inside it and the bounding rectangle holds the triangle at half its area, even a skinny one.
+/// The triangle's plane frame: e1 along an edge onto which the opposite vertex projects inside,
+/// so the bounding rectangle holds the triangle at half its area, even a skinny one. The edge
+/// p -> q when r projects inside it (the histogram then shows the triangle as a scene draws it,
+/// p bottom left), else the longest edge, onto which the opposite vertex always projects inside.
 void SetTriangleFrame(const WarpParams& params, GridMap& map) {
   const std::array<Vec3, 3> v{params.p, params.q, params.r};
   int longest = 0;
   for (int i = 1; i < 3; ++i)
     if (glm::length(v[(i + 1) % 3] - v[i]) > glm::length(v[(longest + 1) % 3] - v[longest]))
       longest = i;
+  Vec3 pq = v[1] - v[0];
+  double t = glm::dot(v[2] - v[0], pq) / glm::dot(pq, pq);
+  if (t >= 0 && t <= 1) longest = 0;
   const Vec3& a = v[longest];
   const Vec3& b = v[(longest + 1) % 3];
   const Vec3& c = v[(longest + 2) % 3];
