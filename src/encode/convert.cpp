@@ -1,13 +1,14 @@
 #include "encode/convert.h"
+#include "encode/yuv.h"
 
 #include <algorithm>
 #include <cstring>
-#include <mutex>
+#include <vector>
 
 #include <fmt/format.h>
 
 extern "C" {
-#include <libavutil/opt.h>
+#include <libavutil/buffer.h>
 }
 
 namespace warpreel {
@@ -23,51 +24,72 @@ void CheckFrame(const FrameView& frame, int width, int height) {
                                   width, height));
 }
 
+// Frames come from a pool: a 1080p frame is 3 MB, and allocating one per frame cost a page
+// fault per 4 KiB on every frame. The encoder copies a frame in (x264 keeps its own pictures),
+// so buffers return to the pool as fast as they are sent and the pool stays at the window's size.
+class FramePool {
+ public:
+  FramePool(int width, int height, AVPixelFormat format) : width_(width), height_(height), format_(format) {
+    chroma_w_ = format == AV_PIX_FMT_YUV420P ? width / 2 : width;
+    chroma_h_ = format == AV_PIX_FMT_YUV420P ? height / 2 : height;
+    luma_line_ = Align(width), chroma_line_ = Align(chroma_w_);
+    // Padding after the last plane for SIMD readers that overshoot a row
+    size_ = static_cast<std::size_t>(luma_line_) * height + 2 * static_cast<std::size_t>(chroma_line_) * chroma_h_ + 64;
+    pool_ = av_buffer_pool_init(size_, av_buffer_alloc);
+    if (!pool_) throw EncodeError("out of memory allocating a frame pool");
+  }
+  ~FramePool() { av_buffer_pool_uninit(&pool_); }  // freed when the last frame comes back
+  FramePool(const FramePool&) = delete;
+  FramePool& operator=(const FramePool&) = delete;
+
+  av::FramePtr Get() {
+    av::FramePtr frame(av_frame_alloc());
+    if (!frame) throw EncodeError("out of memory allocating a video frame");
+    frame->buf[0] = av_buffer_pool_get(pool_);
+    if (!frame->buf[0]) throw EncodeError("out of memory allocating a video frame");
+    frame->width = width_, frame->height = height_, frame->format = format_;
+    std::uint8_t* base = frame->buf[0]->data;
+    frame->data[0] = base;
+    frame->data[1] = base + static_cast<std::ptrdiff_t>(luma_line_) * height_;
+    frame->data[2] = frame->data[1] + static_cast<std::ptrdiff_t>(chroma_line_) * chroma_h_;
+    frame->linesize[0] = luma_line_, frame->linesize[1] = frame->linesize[2] = chroma_line_;
+    return frame;
+  }
+
+ private:
+  static int Align(int n) { return (n + 63) / 64 * 64; }
+  int width_, height_;
+  AVPixelFormat format_;
+  int chroma_w_, chroma_h_, luma_line_, chroma_line_;
+  std::size_t size_;
+  AVBufferPool* pool_ = nullptr;
+};
+
 class YuvConverter final : public FrameConverter {
  public:
   YuvConverter(int width, int height, AVPixelFormat format)
-      : width_(width), height_(height), format_(format), sws_(sws_alloc_context()) {
-    if (!sws_) throw EncodeError("out of memory allocating a colour converter");
-    SwsContext* s = sws_.get();
-    av::SetOption(s, "srcw", std::int64_t{width});
-    av::SetOption(s, "srch", std::int64_t{height});
-    av::SetOption(s, "src_format", std::int64_t{kCairoFormat});
-    av::SetOption(s, "dstw", std::int64_t{width});
-    av::SetOption(s, "dsth", std::int64_t{height});
-    av::SetOption(s, "dst_format", std::int64_t{format});
-    // BITEXACT: the same bytes on every CPU, whichever SIMD path swscale picks. FULL_CHR_H_INP:
-    // compute chroma from every pixel, then filter it to the sited position (the default would
-    // average pixel pairs, which sites chroma between them).
-    av::SetOption(
-        s, "sws_flags",
-        std::int64_t{SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT | SWS_FULL_CHR_H_INP});
-    if (format == AV_PIX_FMT_YUV420P) {
-      // Luma grid / 256: chroma on the left luma column, halfway between two luma rows.
-      av::SetOption(s, "dst_h_chr_pos", std::int64_t{0});
-      av::SetOption(s, "dst_v_chr_pos", std::int64_t{128});
-    }
-    av::Check(sws_init_context(s, nullptr, nullptr), "setting up the colour converter");
-    // BT.709 for the destination matrix (RGB -> YUV uses the destination table); RGB is full
-    // range, YUV limited (16-235 luma), as players expect from an H.264 file tagged bt709/tv.
-    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    av::Check(sws_setColorspaceDetails(s, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16),
-              "setting the BT.709 colour matrix");
+      : width_(width), height_(height), format_(format), pool_(width, height, format) {
+    if (format != AV_PIX_FMT_YUV420P && format != AV_PIX_FMT_YUV444P)
+      throw EncodeError("the YUV converter writes yuv420p or yuv444p");
   }
 
   PreparedFrame convert(const FrameView& frame) override {
     CheckFrame(frame, width_, height_);
-    av::FramePtr out = av::AllocFrame(width_, height_, format_);
-    const std::uint8_t* src[] = {frame.data};
-    const int stride[] = {frame.stride};
-    av::Check(sws_scale(sws_.get(), src, stride, 0, height_, out->data, out->linesize),
-              "converting a frame to YUV");
+    av::FramePtr out = pool_.Get();
+    YuvPlanes planes;
+    for (int k = 0; k < 3; ++k) planes.data[k] = out->data[k], planes.linesize[k] = out->linesize[k];
+    if (format_ == AV_PIX_FMT_YUV420P)
+      ArgbToYuv420(frame.data, frame.stride, width_, height_, planes, scratch_);
+    else
+      ArgbToYuv444(frame.data, frame.stride, width_, height_, planes);
     return PreparedFrame(std::make_unique<PreparedFrame::Impl>(std::move(out)));
   }
 
  private:
   int width_, height_;
   AVPixelFormat format_;
-  av::SwsPtr sws_;
+  FramePool pool_;
+  std::vector<std::int32_t> scratch_;
 };
 
 class RgbConverter final : public FrameConverter {
@@ -91,10 +113,6 @@ class RgbConverter final : public FrameConverter {
 }  // namespace
 
 std::unique_ptr<FrameConverter> MakeYuvConverter(int width, int height, AVPixelFormat format) {
-  // Workers make their converters at once; swscale fills process-wide tables on its first setup,
-  // so setups go one at a time rather than trusting each version of that code to be reentrant.
-  static std::mutex setup;
-  std::lock_guard lock(setup);
   return std::make_unique<YuvConverter>(width, height, format);
 }
 

@@ -6,7 +6,7 @@
 
 namespace warpreel {
 
-/// Cairo ARGB32 to planar YUV (yuv420p or yuv444p): BT.709 matrix, limited range, chroma sited
+/// Cairo ARGB32 to planar YUV (yuv420p or yuv444p) by ArgbToYuv420/444 (encode/yuv.h): BT.709 matrix, limited range, chroma sited
 /// as H.264 and MPEG-2 assume (left, vertically centred), which is what y4m's C420mpeg2 says.
 std::unique_ptr<FrameConverter> MakeYuvConverter(int width, int height, AVPixelFormat format);
 

@@ -1,0 +1,25 @@
+#pragma once
+// Cairo ARGB32 (opaque) to planar Y'CbCr, BT.709 matrix, limited range (16-235 luma, 16-240
+// chroma), in integer arithmetic: the same bytes on every CPU and compiler. 4:2:0 chroma is sited
+// as H.264 and MPEG-2 assume (on the left luma column, halfway between two luma rows) and
+// filtered as swscale's bilinear filter does at that siting: [1 2 1]/4 across, [1 3 3 1]/8 down,
+// edges repeated. Replaces swscale on the hot path, where its exact-rounding generic scaler cost
+// 4-5 ms a 1080p frame; a test holds the two within one code value.
+#include <cstdint>
+#include <vector>
+
+namespace warpreel {
+
+struct YuvPlanes {
+  std::uint8_t* data[3] = {nullptr, nullptr, nullptr};
+  int linesize[3] = {0, 0, 0};
+};
+
+/// width and height even. scratch is reused between calls (one per thread).
+void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
+                  std::vector<std::int32_t>& scratch);
+
+/// Full-resolution chroma, no filtering.
+void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out);
+
+}  // namespace warpreel
