@@ -28,6 +28,7 @@ struct RenderOptions {
   std::string preset = "medium";
   std::string dither = "sierra2_4a";
   bool yuv444 = false;
+  int lookahead = -1;
   int threads = 0;
   bool quiet = false;
 };
@@ -106,6 +107,10 @@ int Run(const RenderOptions& o) {
       throw UserError(fmt::format("--size {}x{}: {} needs an even width and height (yuv420p)", size.width, size.height,
                                   VideoFormatName(*format)));
   }
+  if (o.lookahead >= 0 && format != VideoFormat::Mp4)
+    throw UserError(fmt::format("--lookahead: x264's, for .mp4 only; {} has none", output));
+  if (o.yuv444 && format != VideoFormat::Webm)
+    throw UserError(fmt::format("--yuv444: for .webm only; {} is stored as 4:2:0 or RGB", output));
   int first = 0, last = total;
   if (!o.frames.empty()) {
     if (std::string problem = ParseFrames(o.frames, first, last); !problem.empty())
@@ -143,6 +148,7 @@ int Run(const RenderOptions& o) {
   job.encode.crf = o.crf;
   job.encode.preset = o.preset;
   job.encode.yuv444 = o.yuv444;
+  job.encode.lookahead = o.lookahead;
   job.encode.gif_dither = o.dither;
   job.png_dir = o.png_dir, job.svg_dir = o.svg_dir;
   job.progress = ProgressWanted(o.quiet);
@@ -189,6 +195,10 @@ void AddRenderCommand(CLI::App& root, CommandRun& run) {
       ->check(CLI::IsMember({"none", "bayer", "floyd_steinberg", "sierra2", "sierra2_4a"}))
       ->capture_default_str();
   cmd->add_flag("--yuv444", o->yuv444, "WebM only: keep full-resolution chroma");
+  cmd->add_option("--lookahead", o->lookahead,
+                  "MP4 only: frames x264 looks ahead (default: the preset's, 40 at medium); each costs ~7 MB at "
+                  "1080p, 0 turns the macroblock tree off")
+      ->check(CLI::Range(0, 250));
   cmd->add_option("--threads", o->threads, "render threads (default: the number of cores); output is identical for any value")
       ->check(CLI::Range(1, 64));
   cmd->add_flag("--quiet", o->quiet, "no progress bar (the one-line summary is still printed)");

@@ -25,6 +25,9 @@ struct EncodeSettings {
   int crf = -1;                   ///< -1: the format's default (23 for H.264, 32 for VP9)
   std::string preset = "medium";  ///< x264 preset; for VP9 mapped to cpu-used
   bool yuv444 = false;            ///< VP9 only: keep full-resolution chroma
+  /// H.264 only: frames x264's rate control looks ahead (its macroblock tree); -1 for the
+  /// preset's own (40 at medium). Memory at 1080p grows by about 7 MB a frame of it.
+  int lookahead = -1;
   /// GIF only, paletteuse dither: none, bayer, heckbert, floyd_steinberg, sierra2, sierra2_4a
   std::string gif_dither = "sierra2_4a";
 };
