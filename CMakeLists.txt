@@ -24,6 +24,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Catch2 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
@@ -42,14 +43,31 @@ add_custom_command(
   DEPENDS ${WARPREEL_SCENES} ${CMAKE_SOURCE_DIR}/src/scene/embed_scenes.cmake
   COMMENT "Embedding the scenes of animations/")
 
+# The encoder module: all that needs libav, loaded by warpreel the first time it writes or reads
+# a video (see src/encode/module.h), so the commands that draw stills start without libav's
+# 150 libraries. Hidden visibility keeps its definitions apart from warpreel's loader, which
+# defines the same API names and calls through the module's table.
+file(GLOB WARPREEL_ENCODE_SOURCES CONFIGURE_DEPENDS src/encode/*.cpp)
+list(FILTER WARPREEL_ENCODE_SOURCES EXCLUDE REGEX ".*/loader\\.cpp$")
+add_library(warpreel_encode SHARED ${WARPREEL_ENCODE_SOURCES})
+set_target_properties(warpreel_encode PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(warpreel_encode PRIVATE src)
+target_link_libraries(warpreel_encode PRIVATE PkgConfig::LIBAV fmt::fmt Threads::Threads)
+if(NOT WARPREEL_SANITIZE)
+  target_link_options(warpreel_encode PRIVATE -Wl,--no-undefined)
+endif()
+
 file(GLOB_RECURSE WARPREEL_ENGINE_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/warps/*.cpp src/stats/*.cpp src/scene/*.cpp src/anim/*.cpp
-  src/render/*.cpp src/encode/*.cpp)
-add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN_CPP})
+  src/render/*.cpp)
+add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN_CPP}
+  src/encode/loader.cpp src/encode/names.cpp)
 target_include_directories(warpreel_engine PUBLIC src)
 target_link_libraries(warpreel_engine
-  PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads
-  PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG PkgConfig::LIBAV)
+  PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS}
+  PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG ZLIB::ZLIB)
+add_dependencies(warpreel_engine warpreel_encode)
 
 file(GLOB WARPREEL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 list(FILTER WARPREEL_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
@@ -71,7 +89,8 @@ enable_testing()
 include(CTest)
 include(Catch)
 file(GLOB WARPREEL_TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
-add_executable(warpreel_tests tests/main.cpp ${WARPREEL_TEST_SOURCES})
+# test_yuv checks the module's colour conversion against swscale directly
+add_executable(warpreel_tests tests/main.cpp ${WARPREEL_TEST_SOURCES} src/encode/yuv.cpp)
 target_link_libraries(warpreel_tests PRIVATE warpreel_app Catch2::Catch2
   PkgConfig::LIBAV PkgConfig::CAIRO)
 target_compile_definitions(warpreel_tests PRIVATE

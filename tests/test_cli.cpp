@@ -111,6 +111,35 @@ TEST_CASE("stage --histogram draws the chi-square histogram and the pdf beside t
   CHECK_THAT(ReadFile(dir.path / "n.svg"), Catch::Contains("width=\"800\""));
 }
 
+TEST_CASE("stills need no video module, and a render without it says what is missing", "[cli]") {
+  TempDir dir("no-module");
+  std::filesystem::copy_file(WARPREEL_BINARY, dir.path / "warpreel");
+  auto run = [&](const std::string& args) {
+    std::string command = "cd '";
+    command += dir.path.string();
+    command += "' && ./warpreel ";
+    command += args;
+    command += " 2>&1";
+    CommandResult result;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    char buffer[4096];
+    std::size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+    int status = ::pclose(pipe);
+    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return result;
+  };
+  CommandResult still = run("stage cosine_hemisphere --stage 2 --size 160x90 -o s.png");
+  INFO(still.output);
+  CHECK(still.status == 0);
+  CHECK(std::filesystem::exists(dir.path / "s.png"));
+  CommandResult video = run("render cosine_hemisphere --size 160x90 --fps 5 -o v.mp4");
+  INFO(video.output);
+  CHECK(video.status == 1);
+  CHECK_THAT(video.output, Catch::Contains("the video module libwarpreel_encode.so is missing"));
+  CHECK_FALSE(std::filesystem::exists(dir.path / "v.mp4"));
+}
+
 TEST_CASE("an existing file survives a failed render", "[cli]") {
   TempDir dir("atomic");
   WriteFile(dir.path / "out.mp4", "precious");

@@ -38,9 +38,10 @@ class CodecEncoder final : public VideoEncoder {
   }
 
   void write(PreparedFrame frame, int) override {
-    if (!frame.impl() || frame.impl()->frame->format != spec_.pix_fmt)
+    AVFrame* f = FrameOf(frame);
+    if (!f || f->format != spec_.pix_fmt)
       throw EncodeError("frame was not prepared by this encoder's converter");
-    muxer_.Send(frame.impl()->frame.get());
+    muxer_.Send(f);
   }
 
   void end_pass(int) override { muxer_.Finish(); }

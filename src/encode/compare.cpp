@@ -15,7 +15,12 @@ extern "C" {
 
 namespace warpreel {
 
-struct VideoReader::Impl {
+namespace {
+
+struct AvVideoReader final : VideoReader::Impl {
+  AvVideoReader(const std::string& path, bool rgb);
+  bool next(DecodedFrame& out) override;
+
   std::string path;
   bool rgb = false;
   av::InputContextPtr input;
@@ -79,10 +84,10 @@ struct VideoReader::Impl {
   }
 };
 
-VideoReader::VideoReader(const std::string& path, bool rgb) : impl_(std::make_unique<Impl>()) {
-  Impl& d = *impl_;
-  d.path = path;
-  d.rgb = rgb;
+AvVideoReader::AvVideoReader(const std::string& file, bool want_rgb) {
+  AvVideoReader& d = *this;
+  d.path = file;
+  d.rgb = want_rgb;
   if (!d.frame) throw EncodeError("out of memory allocating a frame");
   av_log_set_level(AV_LOG_ERROR);
   d.input = av::OpenInput(path);
@@ -102,10 +107,8 @@ VideoReader::VideoReader(const std::string& path, bool rgb) : impl_(std::make_un
             fmt::format("opening a decoder for {}", path));
 }
 
-VideoReader::~VideoReader() = default;
-
-bool VideoReader::next(DecodedFrame& out) {
-  Impl& d = *impl_;
+bool AvVideoReader::next(DecodedFrame& out) {
+  AvVideoReader& d = *this;
   for (;;) {
     const int got = avcodec_receive_frame(d.codec.get(), d.frame.get());
     if (got >= 0) {
@@ -134,8 +137,10 @@ bool VideoReader::next(DecodedFrame& out) {
   }
 }
 
-double PsnrFromMse(double mse) {
-  return mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : VideoComparison::kInf;
+}  // namespace
+
+std::unique_ptr<VideoReader::Impl> OpenVideoReader(const std::string& path, bool rgb) {
+  return std::make_unique<AvVideoReader>(path, rgb);
 }
 
 VideoComparison CompareVideos(const std::string& a, const std::string& b, bool rgb) {

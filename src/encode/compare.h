@@ -25,19 +25,25 @@ struct DecodedFrame {
 /// whatever the length (pull-style, so that two videos can be read in lockstep).
 class VideoReader {
  public:
+  /// The decoder, inside the encoder module.
+  struct Impl {
+    virtual ~Impl() = default;
+    virtual bool next(DecodedFrame& frame) = 0;
+  };
   /// Opens path; with rgb the frames are converted to RGB24 by the file's colour tags (as a
   /// player shows them), otherwise they stay in the decoder's planar YUV. Throws EncodeError.
   explicit VideoReader(const std::string& path, bool rgb = false);
-  ~VideoReader();
-  VideoReader(const VideoReader&) = delete;
-  VideoReader& operator=(const VideoReader&) = delete;
   /// Decodes the next frame into frame; false at the end of the stream.
-  bool next(DecodedFrame& frame);
+  bool next(DecodedFrame& frame) { return impl_->next(frame); }
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The decoder behind a VideoReader.
+std::unique_ptr<VideoReader::Impl> OpenVideoReader(const std::string& path, bool rgb);
+
+inline VideoReader::VideoReader(const std::string& path, bool rgb) : impl_(OpenVideoReader(path, rgb)) {}
 
 /// What decoding two videos side by side found.
 struct VideoComparison {

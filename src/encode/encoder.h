@@ -1,7 +1,8 @@
 #pragma once
 // Video output: frames in Cairo's ARGB32 layout go in, in order; a file comes out.
-// libav stays behind this header. Conversion (swscale) runs on the render workers, each with its
-// own FrameConverter; write() is called from one thread, in frame order.
+// libav stays behind this header, in the encoder module (libwarpreel_encode.so, loaded on first
+// use; see encode/module.h). Conversion runs on the render workers, each with its own
+// FrameConverter; write() is called from one thread, in frame order.
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -39,15 +40,15 @@ struct FrameView {
   int width = 0, height = 0;
 };
 
-/// A frame converted for the encoder (YUV planes, or RGB for the GIF palette). Opaque.
+/// A frame converted for the encoder (YUV planes, or RGB for the GIF palette). Opaque: the
+/// encoder module derives its frames from Impl, and frees them through its virtual destructor.
 class PreparedFrame {
  public:
-  struct Impl;
-  PreparedFrame();
-  explicit PreparedFrame(std::unique_ptr<Impl> impl);
-  PreparedFrame(PreparedFrame&&) noexcept;
-  PreparedFrame& operator=(PreparedFrame&&) noexcept;
-  ~PreparedFrame();
+  struct Impl {
+    virtual ~Impl() = default;
+  };
+  PreparedFrame() = default;
+  explicit PreparedFrame(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
   Impl* impl() const { return impl_.get(); }
 
  private:
@@ -78,8 +79,9 @@ class VideoEncoder {
   virtual void end_pass(int pass) = 0;
 };
 
-/// A failed open, conversion or write; the message names the file and libav's reason.
-struct EncodeError : std::exception {
+/// A failed open, conversion or write; the message names the file and libav's reason. Thrown
+/// inside the encoder module and caught outside it, so its type is visible across the boundary.
+struct __attribute__((visibility("default"))) EncodeError : std::exception {
   explicit EncodeError(std::string m) : message(std::move(m)) {}
   const char* what() const noexcept override { return message.c_str(); }
   std::string message;

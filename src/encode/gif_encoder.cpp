@@ -110,9 +110,9 @@ class GifEncoder final : public VideoEncoder {
 
   void write(PreparedFrame frame, int pass) override {
     CheckPass(pass);
-    if (!frame.impl() || frame.impl()->frame->format != AV_PIX_FMT_RGB32)
+    AVFrame* f = FrameOf(frame);
+    if (!f || f->format != AV_PIX_FMT_RGB32)
       throw EncodeError("frame was not prepared by this encoder's converter");
-    AVFrame* f = frame.impl()->frame.get();
     f->pts = frames_[pass]++;
     if (pass == 0) {
       Push(stats_.frames, f);

@@ -75,8 +75,19 @@ void SetOption(void* object, const char* name, std::int64_t value);
 namespace warpreel {
 
 /// What a FrameConverter hands to the encoder: one frame in the encoder's pixel format.
-struct PreparedFrame::Impl {
+struct AvPreparedFrame final : PreparedFrame::Impl {
+  explicit AvPreparedFrame(av::FramePtr f) : frame(std::move(f)) {}
   av::FramePtr frame;
 };
+
+inline PreparedFrame MakePreparedFrame(av::FramePtr frame) {
+  return PreparedFrame(std::make_unique<AvPreparedFrame>(std::move(frame)));
+}
+
+/// The frame a converter of this module prepared, or null.
+inline AVFrame* FrameOf(const PreparedFrame& prepared) {
+  auto* held = dynamic_cast<AvPreparedFrame*>(prepared.impl());
+  return held ? held->frame.get() : nullptr;
+}
 
 }  // namespace warpreel

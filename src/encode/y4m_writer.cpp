@@ -41,9 +41,9 @@ class Y4mWriter final : public VideoEncoder {
   }
 
   void write(PreparedFrame frame, int) override {
-    if (!frame.impl() || frame.impl()->frame->format != AV_PIX_FMT_YUV420P)
+    const AVFrame* f = FrameOf(frame);
+    if (!f || f->format != AV_PIX_FMT_YUV420P)
       throw EncodeError("frame was not prepared by this encoder's converter");
-    const AVFrame* f = frame.impl()->frame.get();
     Put("FRAME\n", 6);
     for (int plane = 0; plane < 3; ++plane) {
       const int w = plane ? width_ / 2 : width_, h = plane ? height_ / 2 : height_;

@@ -6,7 +6,7 @@
 
 namespace warpreel {
 
-/// The image encoded as PNG bytes (via Cairo); throws std::runtime_error on failure.
+/// The image encoded as PNG bytes (8-bit RGB when opaque, else RGBA); throws std::runtime_error.
 std::string EncodePng(const Image& image);
 
 }  // namespace warpreel

@@ -3,14 +3,17 @@
 #include <cairo.h>
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
 
 #include "render/dot_blit.h"
+#include "render/png_memory.h"
 #include "render/dot_sprites.h"
 #include "render/raster_text.h"
 
@@ -142,15 +145,17 @@ void WritePng(const Image& image, const std::string& path) {
       image.stride != cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, image.width) ||
       image.pixels.size() < std::size_t(image.stride) * image.height)
     throw std::invalid_argument(fmt::format("cannot write {}: not an ARGB32 image", path));
-  SurfacePtr surface = SurfaceOver(image);
+  const std::string png = EncodePng(image);
   // Written under a temporary name and renamed, so a failed write never leaves a truncated
   // PNG under the real name.
   const std::string partial = path + ".part";
-  if (cairo_status_t status = cairo_surface_write_to_png(surface.get(), partial.c_str());
-      status != CAIRO_STATUS_SUCCESS) {
+  std::FILE* file = std::fopen(partial.c_str(), "wb");
+  bool written = file && std::fwrite(png.data(), 1, png.size(), file) == png.size();
+  int saved = errno;
+  if (file && std::fclose(file) != 0 && written) written = false, saved = errno;
+  if (!written) {
     std::remove(partial.c_str());
-    throw std::runtime_error(
-        fmt::format("cannot write {}: {}", path, cairo_status_to_string(status)));
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(saved ? saved : EIO)));
   }
   std::error_code error;
   std::filesystem::rename(partial, path, error);
