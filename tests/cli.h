@@ -16,9 +16,8 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `warpreel <args>` in dir through the shell.
-inline CommandResult RunWarpreel(const std::string& args, const std::filesystem::path& dir = ".") {
-  std::string command = "cd '" + dir.string() + "' && '" WARPREEL_BINARY "' " + args + " 2>&1";
+/// Runs a shell command line, stdout and stderr together.
+inline CommandResult RunShell(const std::string& command) {
   CommandResult result;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -28,6 +27,11 @@ inline CommandResult RunWarpreel(const std::string& args, const std::filesystem:
   int status = ::pclose(pipe);
   result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
+}
+
+/// Runs `warpreel <args>` in dir through the shell.
+inline CommandResult RunWarpreel(const std::string& args, const std::filesystem::path& dir = ".") {
+  return RunShell("cd '" + dir.string() + "' && '" WARPREEL_BINARY "' " + args + " 2>&1");
 }
 
 /// A fresh empty folder under the system's temporary folder, removed at the end of the test.

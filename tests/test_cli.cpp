@@ -119,15 +119,7 @@ TEST_CASE("stills need no video module, and a render without it says what is mis
     command += dir.path.string();
     command += "' && ./warpreel ";
     command += args;
-    command += " 2>&1";
-    CommandResult result;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    char buffer[4096];
-    std::size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-    int status = ::pclose(pipe);
-    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return result;
+    return RunShell(command + " 2>&1");
   };
   CommandResult still = run("stage cosine_hemisphere --stage 2 --size 160x90 -o s.png");
   INFO(still.output);
