@@ -67,9 +67,6 @@ StreamSpec H264Spec(const std::string& path, const EncodeSettings& settings) {
     av::SetOption(codec, "preset", settings.preset);
     av::SetOption(codec, "crf", std::int64_t{settings.crf < 0 ? 23 : settings.crf});
     if (settings.lookahead >= 0) av::SetOption(codec, "rc-lookahead", std::int64_t{settings.lookahead});
-    // No separate lookahead thread and its buffer of frames: the same bytes (x264 is
-    // deterministic either way), 30 MB less at 1080p, no slower on two cores
-    av::SetOption(codec, "x264-params", std::string("sync-lookahead=0"));
   };
   // The index before the media, so a browser can start playing before the download ends.
   spec.configure_muxer = [](AVFormatContext* muxer) {
