@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 #include <zlib.h>
@@ -51,9 +52,27 @@ std::string EncodePng(const Image& image) {
   // Each row as PNG bytes (RGB, or straight RGBA from Cairo's premultiplied ARGB), then the Sub
   // filter: a dark background and flat fills become runs of zeros that deflate's fastest level
   // packs well. zlib level 1 and one fixed filter instead of libpng's level 6 and per-row search
-  // (as Cairo writes): a 1080p frame in ~15 ms instead of ~110 ms, the file ~1.3x larger.
-  std::string raw(h * (row_bytes + 1), '\0');
-  std::vector<std::uint8_t> row(row_bytes);
+  // (as Cairo writes): a 1080p frame in ~15 ms instead of ~110 ms, the file ~4% larger. Rows are
+  // deflated as they are made, so no copy of the whole picture is held (or zeroed) first.
+  z_stream z{};
+  if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("cannot encode a PNG: zlib would not start");
+  std::string compressed;
+  compressed.reserve(std::size_t(w) * h / 4);
+  std::vector<std::uint8_t> row(row_bytes), filtered(row_bytes + 1);
+  std::vector<std::uint8_t> chunk(1 << 16);
+  auto pump = [&](int flush) {
+    do {
+      z.next_out = chunk.data();
+      z.avail_out = static_cast<uInt>(chunk.size());
+      int status = deflate(&z, flush);
+      if (status == Z_STREAM_ERROR) {
+        deflateEnd(&z);
+        throw std::runtime_error("cannot encode a PNG: zlib failed");
+      }
+      compressed.append(reinterpret_cast<const char*>(chunk.data()), chunk.size() - z.avail_out);
+    } while (z.avail_out == 0);
+  };
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       std::uint32_t p = pixel(x, y);
@@ -69,24 +88,15 @@ std::string EncodePng(const Image& image) {
       q[0] = r, q[1] = g, q[2] = b;
       if (!opaque) q[3] = a;
     }
-    char* out = raw.data() + y * (row_bytes + 1);
-    out[0] = 1;  // Sub
+    filtered[0] = 1;  // Sub
     for (std::size_t i = 0; i < row_bytes; ++i)
-      out[1 + i] = static_cast<char>(row[i] - (i >= std::size_t(channels) ? row[i - channels] : 0));
+      filtered[1 + i] = static_cast<std::uint8_t>(row[i] - (i >= std::size_t(channels) ? row[i - channels] : 0));
+    z.next_in = filtered.data();
+    z.avail_in = static_cast<uInt>(filtered.size());
+    pump(Z_NO_FLUSH);
   }
-
-  z_stream z{};
-  if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw std::runtime_error("cannot encode a PNG: zlib would not start");
-  std::string compressed(deflateBound(&z, static_cast<uLong>(raw.size())), '\0');
-  z.next_in = reinterpret_cast<Bytef*>(raw.data());
-  z.avail_in = static_cast<uInt>(raw.size());
-  z.next_out = reinterpret_cast<Bytef*>(compressed.data());
-  z.avail_out = static_cast<uInt>(compressed.size());
-  int status = deflate(&z, Z_FINISH);
-  compressed.resize(z.total_out);
+  pump(Z_FINISH);
   deflateEnd(&z);
-  if (status != Z_STREAM_END) throw std::runtime_error("cannot encode a PNG: zlib failed");
 
   std::string png("\x89PNG\r\n\x1a\n", 8);
   std::string header;
