@@ -67,6 +67,10 @@ StreamSpec H264Spec(const std::string& path, const EncodeSettings& settings) {
     av::SetOption(codec, "preset", settings.preset);
     av::SetOption(codec, "crf", std::int64_t{settings.crf < 0 ? 23 : settings.crf});
     if (settings.lookahead >= 0) av::SetOption(codec, "rc-lookahead", std::int64_t{settings.lookahead});
+    // No threaded lookahead: its decisions depended on how fast frames arrived, so two encodes
+    // of the same frames differed when the machine was busy (3 of 3 ctest -j2 runs with it, 0 of
+    // 5 without it). It costs some speed, and saves 30 MB at 1080p.
+    av::SetOption(codec, "x264-params", std::string("sync-lookahead=0"));
   };
   // The index before the media, so a browser can start playing before the download ends.
   spec.configure_muxer = [](AVFormatContext* muxer) {
