@@ -50,12 +50,14 @@ std::string EncodePng(const Image& image) {
   const std::size_t row_bytes = std::size_t(w) * channels;
 
   // Each row as PNG bytes (RGB, or straight RGBA from Cairo's premultiplied ARGB), then the Sub
-  // filter: a dark background and flat fills become runs of zeros that deflate's fastest level
-  // packs well. zlib level 1 and one fixed filter instead of libpng's level 6 and per-row search
-  // (as Cairo writes): a 1080p frame in ~15 ms instead of ~110 ms, the file ~4% larger. Rows are
-  // deflated as they are made, so no copy of the whole picture is held (or zeroed) first.
+  // filter: a dark background and flat fills become runs of zeros, which deflate's run-length
+  // strategy packs fast and small. One fixed filter and Z_RLE instead of libpng's level 6 and
+  // per-row filter search (as Cairo writes): a 1080p still of 10k dots in ~15 ms instead of
+  // ~110 ms, and no larger (883 kB against Cairo's 890 kB for the same disk of dots; zlib level 1
+  // made it 927 kB, with 3% more instructions for the whole still). Rows are deflated as they
+  // are made, so no copy of the whole picture is held (or zeroed) first.
   z_stream z{};
-  if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+  if (deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK)
     throw std::runtime_error("cannot encode a PNG: zlib would not start");
   std::string compressed;
   compressed.reserve(std::size_t(w) * h / 4);
