@@ -15,11 +15,17 @@ double Ease(Easing easing, double s) {
   return s;
 }
 
+double StageSpan(const std::vector<Stage>& stages, int k) {
+  return (k == 0 ? 0.0 : stages[k].transition) + stages[k].hold;
+}
+
+WarpParams StillParams(const std::vector<Stage>& stages, int k) { return ParamsAt(stages[k], StageSpan(stages, k)); }
+
 Timeline::Timeline(const Panel& panel) : panel_(&panel) {
   double t = 0;
   for (std::size_t k = 0; k < panel.stages.size(); ++k) {
     starts_.push_back(t);
-    t += (k == 0 ? 0.0 : panel.stages[k].transition) + panel.stages[k].hold;
+    t += StageSpan(panel.stages, static_cast<int>(k));
     ends_.push_back(t);
   }
 }

@@ -36,6 +36,13 @@ double TrackValue(const ParamTrack& track, double t);
 /// The stage's parameters at local time t, with every track applied.
 WarpParams ParamsAt(const Stage& stage, double t);
 
+/// How long stage k of a list is on screen: its move in (none for the first) and its hold.
+double StageSpan(const std::vector<Stage>& stages, int k);
+
+/// The parameters of stage k's still (`warpreel stage`, the serve page): the end of its hold,
+/// keyframes at their last value.
+WarpParams StillParams(const std::vector<Stage>& stages, int k);
+
 /// The whole scene's length: its longest panel (shorter ones hold their last stage).
 double SceneDuration(const Scene& scene);
 

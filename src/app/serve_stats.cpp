@@ -40,8 +40,7 @@ ViewedStage StageOfView(const Scene& scene, const ViewQuery& q) {
   if (q.stage) {
     // As Composer::still: the end of the hold, keyframes at their last value
     v.stage = *q.stage;
-    const Stage& s = panel.stages[v.stage];
-    v.params = ParamsAt(s, (v.stage == 0 ? 0.0 : s.transition) + s.hold);
+    v.params = StillParams(panel.stages, v.stage);
   } else {
     TimelineState state = Timeline(panel).at(FrameTime(q.frame));
     v.stage = state.b;
@@ -49,6 +48,14 @@ ViewedStage StageOfView(const Scene& scene, const ViewQuery& q) {
   }
   v.data = &panel.stages[v.stage];
   return v;
+}
+
+StageStats TestStage(const Warp& warp, const WarpParams& params) {
+  StageStats stats;
+  ChiSquareOptions options;
+  options.samples = kServeChiSquareSamples;
+  stats.result = ChiSquareTest(warp, params, options, &stats.histogram);
+  return stats;
 }
 
 std::shared_ptr<const StageStats> StatsCache::Get(const Warp& warp, const WarpParams& params) {
@@ -61,10 +68,7 @@ std::shared_ptr<const StageStats> StatsCache::Get(const Warp& warp, const WarpPa
         return it->second;
       }
   }
-  auto stats = std::make_shared<StageStats>();
-  ChiSquareOptions options;
-  options.samples = kServeChiSquareSamples;
-  stats->result = ChiSquareTest(warp, params, options, &stats->histogram);
+  auto stats = std::make_shared<StageStats>(TestStage(warp, params));
   std::lock_guard lock(mutex_);
   entries_.emplace_front(std::move(key), stats);
   if (entries_.size() > kCapacity) entries_.pop_back();

@@ -32,6 +32,9 @@ struct StageStats {
   Histogram histogram;
 };
 
+/// A chi-square test of the warp at these parameters, kServeChiSquareSamples independent samples.
+StageStats TestStage(const Warp& warp, const WarpParams& params);
+
 /// The most recent results by warp and exact parameters.
 class StatsCache {
  public:

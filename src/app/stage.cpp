@@ -6,16 +6,16 @@
 
 #include <fmt/format.h>
 
+#include "anim/timeline.h"
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/output.h"
+#include "app/serve_stats.h"
 #include "math/error.h"
 #include "math/names.h"
 #include "render/compose.h"
 #include "render/raster.h"
 #include "render/svg.h"
-#include "app/serve_stats.h"
-#include "stats/chi2.h"
 
 namespace warpreel {
 namespace {
@@ -98,15 +98,11 @@ DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k,
   Composer composer(cache, size.width, size.height);
   DrawList list = composer.still(0, k);
   if (!verdict) return list;
-  const Stage& stage = single.panels[0].stages[k];
-  ViewedStage viewed;
-  viewed.stage = k;
-  viewed.data = &stage;
-  viewed.params = ParamsAt(stage, (k == 0 ? 0.0 : stage.transition) + stage.hold);
-  StageStats stats;
-  ChiSquareOptions options;
-  options.samples = kServeChiSquareSamples;
-  stats.result = ChiSquareTest(*stage.warp, viewed.params, options, &stats.histogram);
+  // The serve page's test and picture of the same still
+  ViewQuery query;
+  query.stage = k;
+  ViewedStage viewed = StageOfView(single, query);
+  StageStats stats = TestStage(*viewed.data->warp, viewed.params);
   *verdict = stats.result;
   int hist_width = 2 * size.height;
   DrawList side = HistogramDrawList(viewed, stats, hist_width, size.height);
@@ -119,9 +115,10 @@ DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k,
   return list;
 }
 
-// Draws stage k of the scene's only panel into still, and its points into csv when given.
-void Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext, TempOutput& still, TempOutput* csv,
-          std::optional<ChiSquareResult>* verdict) {
+// Draws stage k of the scene's only panel into still, and its points into csv when given;
+// returns the picture's width.
+int Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext, TempOutput& still, TempOutput* csv,
+         std::optional<ChiSquareResult>* verdict) {
   const Stage& stage = single.panels[0].stages[k];
   StageCache cache(single);
   DrawList list = StillWithHistogram(single, cache, k, size, verdict);
@@ -143,12 +140,10 @@ void Draw(const Scene& single, int k, const FrameSize& size, const std::string& 
     // The CSV holds the stage's samples at its final parameters, in the warp's own domain
     const std::vector<Vec3>& x = cache.samples(0, k);
     std::vector<Vec3> live;
-    if (!stage.tracks.empty()) {
-      double span = (k == 0 ? 0.0 : stage.transition) + stage.hold;
-      live = SampleStage(stage, ParamsAt(stage, span), cache.points());
-    }
+    if (!stage.tracks.empty()) live = SampleStage(stage, StillParams(single.panels[0].stages, k), cache.points());
     csv->Write(PointsCsv(cache, stage, live.empty() ? x : live));
   }
+  return list.width;
 }
 
 int Run(const StageOptions& o) {
@@ -173,8 +168,9 @@ int Run(const StageOptions& o) {
   std::optional<TempOutput> csv;
   if (!o.points.empty()) csv.emplace(o.points);
   std::optional<ChiSquareResult> verdict;
+  int width = 0;
   try {
-    Draw(single, k, size, ext, still, csv ? &*csv : nullptr, o.histogram ? &verdict : nullptr);
+    width = Draw(single, k, size, ext, still, csv ? &*csv : nullptr, o.histogram ? &verdict : nullptr);
   } catch (const std::bad_alloc&) {
     throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(single, size, 1, false) / 1e9));
   }
@@ -182,7 +178,6 @@ int Run(const StageOptions& o) {
   still.Commit();
   if (csv) csv->Commit();
   std::string also = csv ? fmt::format(" and {} ({} points)", o.points, single.count) : "";
-  int width = size.width + (o.histogram ? 2 * size.height : 0);
   if (verdict) {
     const ChiSquareResult& r = *verdict;
     bool expected = r.passed != stage.warp->expected_to_fail_check();

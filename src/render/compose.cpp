@@ -19,8 +19,6 @@ double Lerp(double a, double b, double s) { return a + (b - a) * s; }
 // The parameters stage k shows at local time t; stage a of a move shows its final values.
 WarpParams StageParams(const Stage& stage, double t) { return stage.tracks.empty() ? stage.params : ParamsAt(stage, t); }
 
-double StageSpan(const Panel& panel, int k) { return (k == 0 ? 0.0 : panel.stages[k].transition) + panel.stages[k].hold; }
-
 struct Estimate {
   double mean = 0, variance = 0;
 };
@@ -152,7 +150,7 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   }
   const Stage& a = panel.stages[state.a];
   const Stage& b = panel.stages[state.b];
-  WarpParams pa = StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel, state.a));
+  WarpParams pa = StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel.stages, state.a));
   WarpParams pb = StageParams(b, state.local_t);
   const View& view = panel.view ? *panel.view : scene.view;
   Layout layout = PanelLayout(p);
