@@ -166,6 +166,18 @@ TEST_CASE("the same frames give the same bytes", "[encode]") {
   }
 }
 
+TEST_CASE("the lookahead setting reaches x264", "[encode]") {
+  TempDir dir("lookahead");
+  const auto frames = MovingGradient(64, 48, 30);
+  EncodeSettings deep = Small(), none = Small();
+  deep.preset = none.preset = "medium";
+  none.lookahead = 0;  // no macroblock tree: a different rate control, so other bytes
+  Encode(dir / "deep.mp4", VideoFormat::Mp4, deep, frames);
+  Encode(dir / "none.mp4", VideoFormat::Mp4, none, frames);
+  CHECK(ReadBytes(dir / "deep.mp4") != ReadBytes(dir / "none.mp4"));
+  CHECK(ProbeVideo((dir / "none.mp4").string()).frames == 30);
+}
+
 TEST_CASE("WebM is VP9 with every frame, and yuv444p on request", "[encode]") {
   TempDir dir("webm");
   EncodeSettings settings = Small(20);
