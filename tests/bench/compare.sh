@@ -6,7 +6,7 @@
 #
 #   tests/bench/compare.sh                  # WARPREEL=path/to/warpreel to pick the binary
 #   RUNS=5 tests/bench/compare.sh           # hyperfine runs per command (default 3)
-#   QUICK=1 tests/bench/compare.sh          # 480p only, no 40 s memory run
+#   QUICK=1 tests/bench/compare.sh          # 480p only, no 40 s memory run, no lookahead table
 #
 # Needs hyperfine, ffmpeg and GNU time (/usr/bin/time); python3-matplotlib for the matplotlib
 # rows. Manim CE is not installable here (not in Debian, no PyPI): its numbers are the issue's.
@@ -157,3 +157,18 @@ row "  of which process start (warpreel --version)" "${startup}s" "—" "—" ""
 printf '%s\n' "${rows[@]}"
 [[ ${#dots_rows[@]} -gt 0 ]] && printf '%s\n' "${dots_rows[@]}"
 echo "(10k dots blitted into a 1080p frame and the SVG frame of 10k dots: warpreel bench, section 5.)"
+
+# 4. What x264's lookahead and preset cost in memory, time, size and quality at 1080p (the README's
+# --lookahead table): one run each, PSNR of the MP4 against our lossless y4m of the same frames
+if [[ $QUICK != 1 ]]; then
+  echo
+  "$W" render "$scene" --quality final -o "$work/ref.y4m" --quiet
+  printf '%-36s %8s %8s %8s %9s\n' "1080p60 4 s, crf 23" "wall s" "peak MB" "kB" "PSNR dB"
+  for args in "" "--lookahead 20" "--lookahead 10" "--lookahead 0" "--preset veryfast" "--preset ultrafast"; do
+    /usr/bin/time -f '%e %M' -o "$work/mem" "$W" render "$scene" --quality final $args -o "$work/la.mp4" --quiet > /dev/null 2>&1
+    read -r wall kb < "$work/mem"
+    psnr=$(ffmpeg -i "$work/la.mp4" -i "$work/ref.y4m" -lavfi psnr -f null - 2>&1 | grep -o 'average:[0-9.inf]*' | cut -d: -f2)
+    printf '%-36s %8s %8d %8d %9s\n' "${args:-medium (default)}" "$wall" $((kb / 1024)) $(($(stat -c %s "$work/la.mp4") / 1000)) "$psnr"
+  done
+  rm -f "$work/ref.y4m"
+fi
