@@ -1,8 +1,11 @@
 #include "app/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <exception>
 #include <filesystem>
@@ -10,7 +13,11 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -23,11 +30,33 @@
 namespace warpreel {
 namespace {
 
-// Frames that may be finished ahead of the one the encoder waits for, per worker.
-constexpr int kWindowPerThread = 3;
+// Frames that may be finished ahead of the one the encoder waits for, per worker: enough to
+// bridge x264's bursts (a 1080p frame in the window is 3 MB of YUV)
+constexpr int kWindowPerThread = 5;
+
+// How long the encoder thread waits for a worker's frame before drawing it itself: a few times
+// what a frame costs in CPU, so only a worker that is not getting the CPU loses its frame.
+std::chrono::nanoseconds Patience(std::int64_t frame_cpu_ns) {
+  return std::chrono::nanoseconds(
+      std::clamp<std::int64_t>(8 * frame_cpu_ns, 10'000'000, 200'000'000));
+}
+
+/// CPU time the calling thread has used, ns.
+std::int64_t ThreadCpuNs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return std::int64_t(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
 
 std::string FramePath(const std::string& dir, int frame, const char* ext) {
   return (std::filesystem::path(dir) / fmt::format("frame_{:05d}.{}", frame, ext)).string();
+}
+
+/// Lowers the calling thread's priority to the lowest (Linux: the nice value is per thread).
+void YieldToEncoder() {
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19) != 0) {
+    // A hint only: a thread that cannot lower its priority still renders
+  }
 }
 
 }  // namespace
@@ -43,8 +72,9 @@ RenderStats RunRender(const RenderJob& job) {
   if (job.format) {
     EncodeSettings settings = job.encode;
     settings.width = job.width, settings.height = job.height, settings.fps = job.fps;
-    opening = std::async(std::launch::async,
-                         [&job, settings] { return VideoEncoder::Open(job.video_path, *job.format, settings); });
+    opening = std::async(std::launch::async, [&job, settings] {
+      return VideoEncoder::Open(job.video_path, *job.format, settings);
+    });
   }
   std::promise<VideoEncoder*> opened;
   const std::shared_future<VideoEncoder*> encoder_ready = opened.get_future().share();
@@ -54,19 +84,56 @@ RenderStats RunRender(const RenderJob& job) {
   int threads = std::max(1, std::min(job.threads, total));
   std::optional<Progress> progress;
 
+  // One renderer per thread: its own surface and converter.
+  struct Renderer {
+    Rasterizer rasterizer;
+    std::unique_ptr<FrameConverter> converter;
+  };
+
   for (int pass = 0; pass < passes; ++pass) {
     std::mutex mutex;
     std::condition_variable ready, room;
     std::map<int, PreparedFrame> done;  // finished frames waiting for their turn
+    std::set<int> files_taken;          // frames whose PNG/SVG some thread writes
     int next_claim = job.first, next_write = job.first;
     std::exception_ptr failure;
     bool stop = false;
     int window = kWindowPerThread * threads;
+    std::int64_t frame_cpu_ns = 0;  // a worker's CPU time per frame, a running mean (under mutex)
 
+    // Draws frame f; writes its per-frame files unless another thread has taken them.
+    auto render = [&](Renderer& r, int f) {
+      DrawList list = composer.frame(static_cast<double>(f) / job.fps);
+      PreparedFrame prepared;
+      bool files = pass == 0 && (!job.svg_dir.empty() || !job.png_dir.empty());
+      if (files) {
+        std::lock_guard lock(mutex);
+        files = files_taken.insert(f).second;
+      }
+      if (files && !job.svg_dir.empty())
+        WriteFileAtomically(FramePath(job.svg_dir, f, "svg"), ToSvg(list));
+      if (job.format || (files && !job.png_dir.empty())) {
+        const Image& image = r.rasterizer.draw(list);
+        if (files && !job.png_dir.empty()) {
+          TempOutput png(FramePath(job.png_dir, f, "png"));
+          WritePng(image, png.temp_path());
+          png.Commit();
+        }
+        if (job.format) {
+          if (!r.converter) r.converter = encoder_ready.get()->make_converter(pass);
+          prepared =
+              r.converter->convert({image.pixels.data(), image.stride, image.width, image.height});
+        }
+      }
+      return prepared;
+    };
+
+    // Workers draw ahead at the lowest priority, so on a machine with as many cores as x264 has
+    // threads they run in the time x264 leaves idle instead of taking it from the encoder.
     auto worker = [&] {
       try {
-        Rasterizer rasterizer;
-        std::unique_ptr<FrameConverter> converter;
+        YieldToEncoder();
+        Renderer renderer;
         for (;;) {
           int f;
           {
@@ -75,24 +142,13 @@ RenderStats RunRender(const RenderJob& job) {
             if (stop || next_claim >= job.last) return;
             f = next_claim++;
           }
-          DrawList list = composer.frame(static_cast<double>(f) / job.fps);
-          PreparedFrame prepared;
-          // Per-frame files are written on the first pass only
-          if (pass == 0 && !job.svg_dir.empty()) WriteFileAtomically(FramePath(job.svg_dir, f, "svg"), ToSvg(list));
-          if (job.format || (pass == 0 && !job.png_dir.empty())) {
-            const Image& image = rasterizer.draw(list);
-            if (pass == 0 && !job.png_dir.empty()) {
-              TempOutput png(FramePath(job.png_dir, f, "png"));
-              WritePng(image, png.temp_path());
-              png.Commit();
-            }
-            if (job.format) {
-              if (!converter) converter = encoder_ready.get()->make_converter(pass);
-              prepared = converter->convert({image.pixels.data(), image.stride, image.width, image.height});
-            }
-          }
+          const std::int64_t cpu_before = ThreadCpuNs();
+          PreparedFrame prepared = render(renderer, f);
+          const std::int64_t cpu = ThreadCpuNs() - cpu_before;
           std::lock_guard lock(mutex);
-          done.emplace(f, std::move(prepared));
+          frame_cpu_ns = frame_cpu_ns ? frame_cpu_ns + (cpu - frame_cpu_ns) / 4 : cpu;
+          // The encoder thread may have drawn this frame itself meanwhile
+          if (f >= next_write) done.emplace(f, std::move(prepared));
           ready.notify_all();
         }
       } catch (...) {
@@ -118,23 +174,46 @@ RenderStats RunRender(const RenderJob& job) {
         passes = encoder->passes();
       }
       if (!progress) progress.emplace(job.progress, total * passes);
+      // The encoder thread's own renderer: when the frame it needs is not ready (no worker has
+      // started it, or a starved worker has not finished it within the patience), it draws that
+      // frame at its own priority, so a busy machine slows the workers but never stalls the render.
+      std::optional<Renderer> own;
+      auto waiting_since = std::chrono::steady_clock::now();
       while (next_write < job.last) {
         PreparedFrame frame;
+        bool draw_here = false;
         {
           std::unique_lock lock(mutex);
-          ready.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop || done.count(next_write); });
+          auto deadline = waiting_since + Patience(frame_cpu_ns);
+          ready.wait_until(
+              lock,
+              std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)),
+              [&] { return stop || done.count(next_write); });
           if (Interrupted()) stop = true;
           if (stop) break;
-          auto it = done.find(next_write);
-          if (it == done.end()) continue;
-          frame = std::move(it->second);
-          done.erase(it);
+          if (auto it = done.find(next_write); it != done.end()) {
+            frame = std::move(it->second);
+            done.erase(it);
+          } else if (next_claim == next_write) {
+            ++next_claim;  // no worker has it: take it
+            draw_here = true;
+          } else if (std::chrono::steady_clock::now() >= deadline) {
+            draw_here = true;  // a worker has it but is slow: draw it too, first one wins
+          } else {
+            continue;
+          }
+        }
+        if (draw_here) {
+          if (!own) own.emplace();
+          frame = render(*own, next_write);
         }
         if (encoder) encoder->write(std::move(frame), pass);
         {
           std::lock_guard lock(mutex);
+          done.erase(next_write);  // a worker's copy of a frame drawn here
           ++next_write;
         }
+        waiting_since = std::chrono::steady_clock::now();
         room.notify_all();
         progress->Advance();
       }
