@@ -56,7 +56,8 @@ struct Planes {
 
 Planes Swscale(const Picture& pic, AVPixelFormat format) {
   bool sub = format == AV_PIX_FMT_YUV420P;
-  Planes out(pic.width, pic.height, sub ? pic.width / 2 : pic.width, sub ? pic.height / 2 : pic.height);
+  Planes out(pic.width, pic.height, sub ? pic.width / 2 : pic.width,
+             sub ? pic.height / 2 : pic.height);
   SwsContext* s = sws_alloc_context();
   av_opt_set_int(s, "srcw", pic.width, 0);
   av_opt_set_int(s, "srch", pic.height, 0);
@@ -64,7 +65,8 @@ Planes Swscale(const Picture& pic, AVPixelFormat format) {
   av_opt_set_int(s, "dstw", pic.width, 0);
   av_opt_set_int(s, "dsth", pic.height, 0);
   av_opt_set_int(s, "dst_format", format, 0);
-  av_opt_set_int(s, "sws_flags", SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT | SWS_FULL_CHR_H_INP, 0);
+  av_opt_set_int(s, "sws_flags",
+                 SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT | SWS_FULL_CHR_H_INP, 0);
   if (sub) {
     av_opt_set_int(s, "dst_h_chr_pos", 0, 0);
     av_opt_set_int(s, "dst_v_chr_pos", 128, 0);
@@ -89,12 +91,14 @@ int MaxDifference(const std::vector<std::uint8_t>& a, const std::vector<std::uin
 
 TEST_CASE("4:2:0 conversion agrees with swscale within one code value", "[encode][yuv]") {
   // (Below about 16 rows swscale's own filter positions drift from the siting at the edges.)
-  for (auto [w, h] : {std::pair{96, 64}, std::pair{1920, 1080}, std::pair{34, 20}, std::pair{854, 480}}) {
+  for (auto [w, h] :
+       {std::pair{96, 64}, std::pair{1920, 1080}, std::pair{34, 20}, std::pair{854, 480}}) {
     INFO(w << "x" << h);
     Picture pic = TestPicture(w, h);
     Planes ours(w, h, w / 2, h / 2);
-    std::vector<std::int32_t> scratch;
-    ArgbToYuv420(reinterpret_cast<const std::uint8_t*>(pic.argb.data()), 4 * w, w, h, ours.view, scratch);
+    std::vector<std::uint32_t> scratch;
+    ArgbToYuv420(reinterpret_cast<const std::uint8_t*>(pic.argb.data()), 4 * w, w, h, ours.view,
+                 scratch);
     Planes reference = Swscale(pic, AV_PIX_FMT_YUV420P);
     CHECK(MaxDifference(ours.y, reference.y) <= 1);
     CHECK(MaxDifference(ours.u, reference.u) <= 1);
@@ -116,12 +120,34 @@ TEST_CASE("white, black and greys land on the limited-range code values", "[enco
   for (std::uint32_t level : {0u, 1u, 128u, 254u, 255u}) {
     std::vector<std::uint32_t> pic(4 * 4, 0xff000000u | level << 16 | level << 8 | level);
     Planes out(4, 4, 2, 2);
-    std::vector<std::int32_t> scratch;
+    std::vector<std::uint32_t> scratch;
     ArgbToYuv420(reinterpret_cast<const std::uint8_t*>(pic.data()), 16, 4, 4, out.view, scratch);
     int expected = static_cast<int>(16 + 219.0 * level / 255 + 0.5);
     INFO("level " << level);
     CHECK(static_cast<int>(out.y[5]) == expected);
     CHECK(static_cast<int>(out.u[3]) == 128);
     CHECK(static_cast<int>(out.v[3]) == 128);
+  }
+}
+
+TEST_CASE("the AVX2 and the portable 4:2:0 conversion give the same bytes", "[encode][yuv]") {
+  if (!YuvHasSimd()) WARN("this CPU has no AVX2: both paths are the portable one");
+  // Widths around the vector steps (32 luma, 8 column sums, 8 chroma samples), random pixels
+  // with any alpha, and the test picture's flat areas and edges
+  for (auto [w, h] :
+       {std::pair{2, 2}, std::pair{30, 6}, std::pair{32, 4}, std::pair{34, 8}, std::pair{48, 10},
+        std::pair{66, 2}, std::pair{1920, 24}, std::pair{854, 14}}) {
+    INFO(w << "x" << h);
+    Picture pic = TestPicture(w, h);
+    Pcg32 rng(static_cast<std::uint64_t>(w * 131 + h));
+    for (std::size_t i = 0; i < pic.argb.size(); i += 3) pic.argb[i] = rng.NextU32();
+    Planes fast(w, h, w / 2, h / 2), portable(w, h, w / 2, h / 2);
+    std::vector<std::uint32_t> scratch;
+    const auto* data = reinterpret_cast<const std::uint8_t*>(pic.argb.data());
+    ArgbToYuv420(data, 4 * w, w, h, fast.view, scratch, YuvPath::Fastest);
+    ArgbToYuv420(data, 4 * w, w, h, portable.view, scratch, YuvPath::Portable);
+    CHECK(fast.y == portable.y);
+    CHECK(fast.u == portable.u);
+    CHECK(fast.v == portable.v);
   }
 }

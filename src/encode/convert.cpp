@@ -49,7 +49,7 @@ class YuvConverter final : public FrameConverter {
  private:
   int width_, height_;
   AVPixelFormat format_;
-  std::vector<std::int32_t> scratch_;
+  std::vector<std::uint32_t> scratch_;
 };
 
 class RgbConverter final : public FrameConverter {

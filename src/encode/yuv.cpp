@@ -1,13 +1,17 @@
 #include "encode/yuv.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define WARPREEL_YUV_AVX2 1
+#endif
 
 namespace warpreel {
 namespace {
 
-constexpr int kShift = 16;
+constexpr int kShift = 15;
 
 constexpr std::int32_t Fixed(double v) {
   return static_cast<std::int32_t>(v * (1 << kShift) + (v < 0 ? -0.5 : 0.5));
@@ -23,73 +27,207 @@ constexpr std::int32_t kCbR = Fixed(-kR / 1.8556 * kChroma), kCbG = Fixed(-kG / 
                        kCbB = -(kCbR + kCbG);
 constexpr std::int32_t kCrG = Fixed(-kG / 1.5748 * kChroma), kCrB = Fixed(-kB / 1.5748 * kChroma),
                        kCrR = -(kCrG + kCrB);
+static_assert(kYg < 32768 && kCbB < 32768 && kCrR < 32768 && kCbG > -32768 && kCrG > -32768,
+              "pmaddwd takes 16-bit coefficients");
 
-// Pixels are read as native-endian 0xAARRGGBB words, so the channels are shifts and masks (no
-// byte shuffles) and the loops vectorize on 32-bit lanes. The hot loops are also compiled for
-// AVX2 (32-bit multiplies in one instruction) and picked at load time; integer arithmetic makes
-// every version give the same bytes.
-#define WARPREEL_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+constexpr std::int32_t kLumaOffset = (16 << kShift) + (1 << (kShift - 1));
+// 4:2:0 chroma sums 32 pixels (8 down x 4 across), so 5 more bits come off
+constexpr int kChromaShift = kShift + 5;
+constexpr std::int32_t kChromaOffset = (128 << kChromaShift) + (1 << (kChromaShift - 1));
+constexpr std::int32_t kChroma444Offset = (128 << kShift) + (1 << (kShift - 1));
 
-inline std::int32_t Red(std::uint32_t p) { return static_cast<std::int32_t>((p >> 16) & 0xff); }
-inline std::int32_t Green(std::uint32_t p) { return static_cast<std::int32_t>((p >> 8) & 0xff); }
-inline std::int32_t Blue(std::uint32_t p) { return static_cast<std::int32_t>(p & 0xff); }
+// Pixels are native-endian 0xAARRGGBB words. Masked, a pixel's word holds B and R as two 16-bit
+// halves, and shifted by 8 and masked, G and A: pmaddwd multiplies and adds such halves in one
+// instruction, and sums of up to 32 pixels still fit each half (32 * 255 < 65536), so the
+// vertical and horizontal chroma filters add whole words. The portable code does the same.
+constexpr std::uint32_t kLowBytes = 0x00ff00ffu;
+inline std::uint32_t BlueRed(std::uint32_t p) {
+  return p & kLowBytes;
+}
+inline std::uint32_t GreenAlpha(std::uint32_t p) {
+  return (p >> 8) & kLowBytes;
+}
+inline std::int32_t Low(std::uint32_t halves) {
+  return static_cast<std::int32_t>(halves & 0xffff);
+}
+inline std::int32_t High(std::uint32_t halves) {
+  return static_cast<std::int32_t>(halves >> 16);
+}
 
-inline std::uint8_t Clamp8(std::int32_t v) { return static_cast<std::uint8_t>(std::clamp(v, 0, 255)); }
+inline std::int32_t Red(std::uint32_t p) {
+  return static_cast<std::int32_t>((p >> 16) & 0xff);
+}
+inline std::int32_t Green(std::uint32_t p) {
+  return static_cast<std::int32_t>((p >> 8) & 0xff);
+}
+inline std::int32_t Blue(std::uint32_t p) {
+  return static_cast<std::int32_t>(p & 0xff);
+}
 
-WARPREEL_SIMD_CLONES
-void LumaRow(const std::uint32_t* __restrict src, int width, std::uint8_t* __restrict y) {
-  constexpr std::int32_t offset = (16 << kShift) + (1 << (kShift - 1));
-  for (int x = 0; x < width; ++x) {
-    std::uint32_t p = src[x];
-    y[x] = static_cast<std::uint8_t>((kYr * Red(p) + kYg * Green(p) + kYb * Blue(p) + offset) >> kShift);
+inline std::uint8_t Clamp8(std::int32_t v) {
+  return static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+}
+
+inline std::uint8_t Luma(std::uint32_t p) {
+  return static_cast<std::uint8_t>((kYb * Blue(p) + kYg * Green(p) + kYr * Red(p) + kLumaOffset) >>
+                                   kShift);
+}
+
+/// The column sums of four rows weighted 1 3 3 1: B,R and G,A halves, one word each per column.
+struct ColumnSums {
+  std::uint32_t* br;
+  std::uint32_t* ga;
+};
+
+// --- portable ----------------------------------------------------------------------------------
+
+// Columns [from, width) of a row pair: the luma of rows 1 and 2 and the sums of rows 0..3
+void RowPair(const std::uint32_t* const rows[4], int from, int width, std::uint8_t* y0,
+             std::uint8_t* y1, const ColumnSums& sums) {
+  for (int x = from; x < width; ++x) {
+    const std::uint32_t a = rows[0][x], b = rows[1][x], c = rows[2][x], d = rows[3][x];
+    y0[x] = Luma(b);
+    y1[x] = Luma(c);
+    sums.br[x] = BlueRed(a) + 3 * (BlueRed(b) + BlueRed(c)) + BlueRed(d);
+    sums.ga[x] = GreenAlpha(a) + 3 * (GreenAlpha(b) + GreenAlpha(c)) + GreenAlpha(d);
   }
 }
 
-// Per column, each channel of four rows weighted 1 3 3 1
-WARPREEL_SIMD_CLONES
-void VerticalSums(const std::uint32_t* __restrict r0, const std::uint32_t* __restrict r1,
-                  const std::uint32_t* __restrict r2, const std::uint32_t* __restrict r3, int width,
-                  std::int32_t* __restrict vr, std::int32_t* __restrict vg, std::int32_t* __restrict vb) {
-  for (int x = 0; x < width; ++x) {
-    std::uint32_t a = r0[x], b = r1[x], c = r2[x], d = r3[x];
-    vr[x] = Red(a) + 3 * (Red(b) + Red(c)) + Red(d);
-    vg[x] = Green(a) + 3 * (Green(b) + Green(c)) + Green(d);
-    vb[x] = Blue(a) + 3 * (Blue(b) + Blue(c)) + Blue(d);
+// Chroma sample i sits on luma column 2i and takes columns 2i-1, 2i, 2i+1 weighted 1 2 1; the
+// sums start one column early (index = column + 1), with the edge columns repeated.
+void ChromaRow(const ColumnSums& sums, int from, int chroma_width, std::uint8_t* cb,
+               std::uint8_t* cr) {
+  for (int i = from; i < chroma_width; ++i) {
+    const int c = 2 * i + 1;
+    const std::uint32_t br = sums.br[c - 1] + 2 * sums.br[c] + sums.br[c + 1];
+    const std::uint32_t ga = sums.ga[c - 1] + 2 * sums.ga[c] + sums.ga[c + 1];
+    const std::int32_t b = Low(br), r = High(br), g = Low(ga);
+    cb[i] = Clamp8((kCbB * b + kCbG * g + kCbR * r + kChromaOffset) >> kChromaShift);
+    cr[i] = Clamp8((kCrB * b + kCrG * g + kCrR * r + kChromaOffset) >> kChromaShift);
   }
 }
 
-// Chroma sample i sits on luma column 2i: columns 2i-1, 2i, 2i+1, stored at +1 offsets in v*.
-// Total weight 8 (down) x 4 (across) = 32 = 2^5.
-WARPREEL_SIMD_CLONES
-void ChromaRow(const std::int32_t* __restrict vr, const std::int32_t* __restrict vg,
-               const std::int32_t* __restrict vb, int chroma_width, std::uint8_t* __restrict cb,
-               std::uint8_t* __restrict cr) {
-  constexpr int shift = kShift + 5;
-  constexpr std::int32_t offset = (128 << shift) + (1 << (shift - 1));
-  for (int i = 0; i < chroma_width; ++i) {
-    int c = 2 * i + 1;
-    std::int32_t r = vr[c - 1] + 2 * vr[c] + vr[c + 1];
-    std::int32_t g = vg[c - 1] + 2 * vg[c] + vg[c + 1];
-    std::int32_t b = vb[c - 1] + 2 * vb[c] + vb[c + 1];
-    cb[i] = Clamp8((kCbR * r + kCbG * g + kCbB * b + offset) >> shift);
-    cr[i] = Clamp8((kCrR * r + kCrG * g + kCrB * b + offset) >> shift);
-  }
+// --- AVX2 --------------------------------------------------------------------------------------
+#ifdef WARPREEL_YUV_AVX2
+
+#define WARPREEL_AVX2 __attribute__((target("avx2")))
+
+/// Every 32-bit lane holds lo in its low and hi in its high 16 bits (pmaddwd's pairs).
+WARPREEL_AVX2 inline __m256i Pair16(std::int32_t lo, std::int32_t hi) {
+  return _mm256_set1_epi32(static_cast<std::int32_t>((static_cast<std::uint32_t>(hi) << 16) |
+                                                     (static_cast<std::uint32_t>(lo) & 0xffff)));
 }
 
-WARPREEL_SIMD_CLONES
-void ChromaRow444(const std::uint32_t* __restrict src, int width, std::uint8_t* __restrict cb,
-                  std::uint8_t* __restrict cr) {
-  constexpr std::int32_t offset = (128 << kShift) + (1 << (kShift - 1));
-  for (int x = 0; x < width; ++x) {
-    std::uint32_t p = src[x];
-    std::int32_t r = Red(p), g = Green(p), b = Blue(p);
-    cb[x] = Clamp8((kCbR * r + kCbG * g + kCbB * b + offset) >> kShift);
-    cr[x] = Clamp8((kCrR * r + kCrG * g + kCrB * b + offset) >> kShift);
-  }
+struct LumaCoefficients {
+  __m256i blue_red, green, offset, mask;
+};
+
+/// 8 pixels' Y as int32 lanes, in order, from their B,R and G,A halves.
+WARPREEL_AVX2 inline __m256i Luma8(__m256i br, __m256i ga, const LumaCoefficients& k) {
+  __m256i sum = _mm256_add_epi32(_mm256_madd_epi16(br, k.blue_red), _mm256_madd_epi16(ga, k.green));
+  return _mm256_srai_epi32(_mm256_add_epi32(sum, k.offset), kShift);
 }
+
+WARPREEL_AVX2 int RowPairAvx2(const std::uint32_t* const rows[4], int width, std::uint8_t* y0,
+                              std::uint8_t* y1, const ColumnSums& sums) {
+  const LumaCoefficients k{Pair16(kYb, kYr), Pair16(kYg, 0), _mm256_set1_epi32(kLumaOffset),
+                           _mm256_set1_epi32(static_cast<std::int32_t>(kLowBytes))};
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  int x = 0;
+  for (; x + 32 <= width; x += 32) {
+    __m256i luma[2][4];
+#pragma GCC unroll 4
+    for (int q = 0; q < 4; ++q) {  // 8 pixels at a time
+      const int at = x + 8 * q;
+      __m256i br[4], ga[4];
+#pragma GCC unroll 4
+      for (int r = 0; r < 4; ++r) {
+        __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[r] + at));
+        br[r] = _mm256_and_si256(p, k.mask);
+        ga[r] = _mm256_and_si256(_mm256_srli_epi32(p, 8), k.mask);
+      }
+      luma[0][q] = Luma8(br[1], ga[1], k);
+      luma[1][q] = Luma8(br[2], ga[2], k);
+      __m256i mid_br = _mm256_add_epi32(br[1], br[2]), mid_ga = _mm256_add_epi32(ga[1], ga[2]);
+      __m256i sum_br = _mm256_add_epi32(_mm256_add_epi32(br[0], br[3]),
+                                        _mm256_add_epi32(mid_br, _mm256_add_epi32(mid_br, mid_br)));
+      __m256i sum_ga = _mm256_add_epi32(_mm256_add_epi32(ga[0], ga[3]),
+                                        _mm256_add_epi32(mid_ga, _mm256_add_epi32(mid_ga, mid_ga)));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(sums.br + at), sum_br);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(sums.ga + at), sum_ga);
+    }
+    std::uint8_t* out[2] = {y0, y1};
+#pragma GCC unroll 2
+    for (int r = 0; r < 2; ++r) {
+      // packs work within 128-bit lanes: bytes come out as q0[0-3] q1[0-3] q2[0-3] q3[0-3] |
+      // q0[4-7] ...
+      __m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(luma[r][0], luma[r][1]),
+                                          _mm256_packs_epi32(luma[r][2], luma[r][3]));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out[r] + x),
+                          _mm256_permutevar8x32_epi32(bytes, order));
+    }
+  }
+  return x;
+}
+
+struct ChromaCoefficients {
+  __m256i cb_br, cb_g, cr_br, cr_g, offset;
+};
+
+/// v[c + k - 1] + 2 v[c + k] + v[c + k + 1] for k = 0..7
+WARPREEL_AVX2 inline __m256i Filtered121(const std::uint32_t* v, int c) {
+  __m256i left = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(v + c - 1));
+  __m256i centre = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(v + c));
+  __m256i right = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(v + c + 1));
+  return _mm256_add_epi32(_mm256_add_epi32(left, right), _mm256_add_epi32(centre, centre));
+}
+
+/// Chroma samples i0..i0+3 as int32 [cb cr cb cr | cb cr cb cr], already shifted down
+WARPREEL_AVX2 inline __m256i Chroma4(const ColumnSums& sums, int i0, const ChromaCoefficients& k) {
+  // Columns 2i0 .. 2i0+7 (sum index + 1), each filtered 1 2 1 with its neighbours; the even
+  // columns are the samples, the odd ones are computed and dropped
+  const int c = 2 * i0 + 1;
+  __m256i br = Filtered121(sums.br, c), ga = Filtered121(sums.ga, c);
+  __m256i cb = _mm256_add_epi32(_mm256_madd_epi16(br, k.cb_br), _mm256_madd_epi16(ga, k.cb_g));
+  __m256i cr = _mm256_add_epi32(_mm256_madd_epi16(br, k.cr_br), _mm256_madd_epi16(ga, k.cr_g));
+  // Even lanes from cb, and cr's even lanes moved into the odd ones
+  __m256i both = _mm256_blend_epi32(cb, _mm256_slli_epi64(cr, 32), 0xaa);
+  return _mm256_srai_epi32(_mm256_add_epi32(both, k.offset), kChromaShift);
+}
+
+WARPREEL_AVX2 int ChromaRowAvx2(const ColumnSums& sums, int chroma_width, std::uint8_t* cb,
+                                std::uint8_t* cr) {
+  const ChromaCoefficients k{Pair16(kCbB, kCbR), Pair16(kCbG, 0), Pair16(kCrB, kCrR),
+                             Pair16(kCrG, 0), _mm256_set1_epi32(kChromaOffset)};
+  // After the packs below, bytes are cb cr pairs of samples 0 1 4 5 2 3 6 7: gather cb, then cr
+  const __m128i split = _mm_setr_epi8(0, 2, 8, 10, 4, 6, 12, 14, 1, 3, 9, 11, 5, 7, 13, 15);
+  int i = 0;
+  // The last group reads up to sum index 2i+17 <= width+1, the repeated edge column
+  for (; i + 8 <= chroma_width; i += 8) {
+    __m256i a = Chroma4(sums, i, k), b = Chroma4(sums, i + 4, k);
+    // words: a0 a1 b0 b1 | a2 a3 b2 b3 (each a cb cr pair); bytes, saturated as Clamp8 does
+    __m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(a, b), _mm256_setzero_si256());
+    __m128i pairs = _mm256_castsi256_si128(_mm256_permute4x64_epi64(bytes, 0x08));  // qwords 0, 2
+    __m128i planar = _mm_shuffle_epi8(pairs, split);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(cb + i), planar);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(cr + i), _mm_srli_si128(planar, 8));
+  }
+  return i;
+}
+
+bool CpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#else
+bool CpuHasAvx2() {
+  return false;
+}
+#endif
 
 const std::uint32_t* Row(const std::uint8_t* argb, int stride, int height, int y) {
-  return reinterpret_cast<const std::uint32_t*>(argb + static_cast<std::ptrdiff_t>(std::clamp(y, 0, height - 1)) * stride);
+  return reinterpret_cast<const std::uint32_t*>(
+      argb + static_cast<std::ptrdiff_t>(std::clamp(y, 0, height - 1)) * stride);
 }
 
 std::uint8_t* PlaneRow(const YuvPlanes& out, int plane, int y) {
@@ -98,31 +236,54 @@ std::uint8_t* PlaneRow(const YuvPlanes& out, int plane, int y) {
 
 }  // namespace
 
+bool YuvHasSimd() {
+  return CpuHasAvx2();
+}
+
 void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
-                  std::vector<std::int32_t>& scratch) {
-  scratch.resize(static_cast<std::size_t>(3) * (width + 2));
-  std::int32_t* vr = scratch.data();
-  std::int32_t* vg = vr + width + 2;
-  std::int32_t* vb = vg + width + 2;
+                  std::vector<std::uint32_t>& scratch, YuvPath path) {
+  // Column sums for columns -1 .. width
+  scratch.resize(static_cast<std::size_t>(2) * (width + 2));
+  const ColumnSums sums{scratch.data(), scratch.data() + width + 2};
+  const ColumnSums interior{sums.br + 1, sums.ga + 1};
+  const bool simd = path == YuvPath::Fastest && CpuHasAvx2();
   // One pass down the picture, two rows at a time, while the four rows chroma reads are in cache
   for (int j = 0; j < height / 2; ++j) {
-    LumaRow(Row(argb, stride, height, 2 * j), width, PlaneRow(out, 0, 2 * j));
-    LumaRow(Row(argb, stride, height, 2 * j + 1), width, PlaneRow(out, 0, 2 * j + 1));
-    VerticalSums(Row(argb, stride, height, 2 * j - 1), Row(argb, stride, height, 2 * j),
-                 Row(argb, stride, height, 2 * j + 1), Row(argb, stride, height, 2 * j + 2), width, vr + 1, vg + 1,
-                 vb + 1);
+    const std::uint32_t* rows[4];
+    for (int k = 0; k < 4; ++k) rows[k] = Row(argb, stride, height, 2 * j - 1 + k);
+    std::uint8_t* y0 = PlaneRow(out, 0, 2 * j);
+    std::uint8_t* y1 = PlaneRow(out, 0, 2 * j + 1);
+    std::uint8_t* cb = PlaneRow(out, 1, j);
+    std::uint8_t* cr = PlaneRow(out, 2, j);
+    int done = 0, chroma = 0;
+#ifdef WARPREEL_YUV_AVX2
+    if (simd) done = RowPairAvx2(rows, width, y0, y1, interior);
+#endif
+    RowPair(rows, done, width, y0, y1, interior);
     // Column -1 and column width repeat the edge columns
-    vr[0] = vr[1], vg[0] = vg[1], vb[0] = vb[1];
-    vr[width + 1] = vr[width], vg[width + 1] = vg[width], vb[width + 1] = vb[width];
-    ChromaRow(vr, vg, vb, width / 2, PlaneRow(out, 1, j), PlaneRow(out, 2, j));
+    sums.br[0] = sums.br[1], sums.ga[0] = sums.ga[1];
+    sums.br[width + 1] = sums.br[width], sums.ga[width + 1] = sums.ga[width];
+#ifdef WARPREEL_YUV_AVX2
+    if (simd) chroma = ChromaRowAvx2(sums, width / 2, cb, cr);
+#endif
+    ChromaRow(sums, chroma, width / 2, cb, cr);
   }
 }
 
-void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out) {
+void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height,
+                  const YuvPlanes& out) {
   for (int y = 0; y < height; ++y) {
     const std::uint32_t* src = Row(argb, stride, height, y);
-    LumaRow(src, width, PlaneRow(out, 0, y));
-    ChromaRow444(src, width, PlaneRow(out, 1, y), PlaneRow(out, 2, y));
+    std::uint8_t* luma = PlaneRow(out, 0, y);
+    std::uint8_t* cb = PlaneRow(out, 1, y);
+    std::uint8_t* cr = PlaneRow(out, 2, y);
+    for (int x = 0; x < width; ++x) {
+      std::uint32_t p = src[x];
+      std::int32_t r = Red(p), g = Green(p), b = Blue(p);
+      luma[x] = Luma(p);
+      cb[x] = Clamp8((kCbB * b + kCbG * g + kCbR * r + kChroma444Offset) >> kShift);
+      cr[x] = Clamp8((kCrB * b + kCrG * g + kCrR * r + kChroma444Offset) >> kShift);
+    }
   }
 }
 

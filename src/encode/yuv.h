@@ -5,6 +5,9 @@
 // filtered as swscale's bilinear filter does at that siting: [1 2 1]/4 across, [1 3 3 1]/8 down,
 // edges repeated. Replaces swscale on the hot path, where its exact-rounding generic scaler cost
 // 4-5 ms a 1080p frame; a test holds the two within one code value.
+//
+// Coefficients are 15-bit and channel sums 16-bit, so that an AVX2 path can multiply-add channel
+// pairs in one instruction (pmaddwd); the portable path computes the same integers one by one.
 #include <cstdint>
 #include <vector>
 
@@ -15,11 +18,19 @@ struct YuvPlanes {
   int linesize[3] = {0, 0, 0};
 };
 
+/// Which code computes the conversion: the fastest this CPU runs (AVX2 where it has it), or the
+/// portable loops. Both give the same bytes; tests compare them.
+enum class YuvPath { Fastest, Portable };
+
 /// width and height even. scratch is reused between calls (one per thread).
 void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
-                  std::vector<std::int32_t>& scratch);
+                  std::vector<std::uint32_t>& scratch, YuvPath path = YuvPath::Fastest);
 
 /// Full-resolution chroma, no filtering.
-void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out);
+void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height,
+                  const YuvPlanes& out);
+
+/// True when YuvPath::Fastest runs the AVX2 code on this CPU.
+bool YuvHasSimd();
 
 }  // namespace warpreel
