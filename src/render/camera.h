@@ -6,6 +6,20 @@
 
 namespace warpreel {
 
+/// A camera's axes, worked out once for many points (each costs a sincos or two).
+struct CameraFrame {
+  Vec3 target, right, up, toward_eye;
+  Vec2 centre;
+  double pixels_per_unit = 100;
+
+  Vec2 Project(const Vec3& p) const {
+    Vec3 q = p - target;
+    return {centre.x + pixels_per_unit * glm::dot(q, right),
+            centre.y - pixels_per_unit * glm::dot(q, up)};
+  }
+  double Depth(const Vec3& p) const { return glm::dot(p - target, toward_eye); }
+};
+
 struct Camera {
   double elevation_deg = 90, azimuth_deg = -90;
   Vec3 target{0, 0, 0};  ///< world point at the centre of the panel
@@ -18,6 +32,8 @@ struct Camera {
   double Depth(const Vec3& p) const;
   /// The unit vector from the target towards the eye.
   Vec3 ViewDirection() const;
+  /// The same projection for many points.
+  CameraFrame Frame() const;
 };
 
 }  // namespace warpreel

@@ -1,6 +1,7 @@
 #include "render/compose.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -174,18 +175,19 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   const std::vector<Vec3>& xa = samples(state.a, a, pa, live_a);
   const std::vector<Vec3>& xb = state.a == state.b ? xa : samples(state.b, b, pb, live_b);
   int n = points.size();
+  const CameraFrame frame = camera.Frame();
   std::vector<Vec3> world(n);
-  std::vector<double> depth(n);
+  // Back to front: by depth, then by id; the pairs sort without reaching into other arrays
+  std::vector<std::pair<double, int>> order(n);
   for (int i = 0; i < n; ++i) {
     Vec3 wa = EmbedInWorld(a, pa, xa[i]);
     world[i] = state.a == state.b ? wa : Morph(a.warp->domain(), wa, b.warp->domain(), EmbedInWorld(b, pb, xb[i]), state.s);
-    depth[i] = camera.Depth(world[i]);
+    const double depth = frame.Depth(world[i]);
+    // (a NaN would break the sort's ordering; such points are not drawn anyway)
+    order[i] = {std::isnan(depth) ? -std::numeric_limits<double>::infinity() : depth, i};
   }
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  auto back_to_front = [&](int i, int j) { return depth[i] != depth[j] ? depth[i] < depth[j] : i < j; };
   // Planar stages seen from above have one depth: the id order is already sorted
-  if (!std::is_sorted(order.begin(), order.end(), back_to_front)) std::sort(order.begin(), order.end(), back_to_front);
+  if (!std::is_sorted(order.begin(), order.end())) std::sort(order.begin(), order.end());
 
   double base = view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
@@ -197,10 +199,11 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   emphasised.outline = std::max(1.2f, 0.3f * radius);
   emphasised.outline_color = {1, 1, 1, 0.95f};
   dots.dots.reserve(n);
-  for (int i : order) {
+  for (const auto& entry : order) {
+    const int i = entry.second;
     if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z)) continue;
     float scale = static_cast<float>(Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
-    Dot dot{Vec2f(camera.Project(world[i])), radius * scale, colors_[i]};
+    Dot dot{Vec2f(frame.Project(world[i])), radius * scale, colors_[i]};
     if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
       dot.radius *= hl.radius_scale;
       emphasised.dots.push_back(dot);

@@ -97,7 +97,28 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites) {
   const float outline =
       batch.outline > 0 && rim.visible ? std::min(batch.outline, kMaxDotRadius) : 0;
   const int outline_q = outline > 0 ? Quantise(outline) : 0;
-  for (const Dot& dot : batch.dots) {
+  // Dots land all over a frame far larger than the cache, so each one's pixels would be a wait
+  // on memory: their rows are fetched a few dots ahead, while earlier dots are blended.
+  constexpr std::size_t kAhead = 6;
+  const auto prefetch = [&](const Dot& dot) {
+    const float extent = std::min(dot.radius, kMaxDotRadius) + 0.5f * outline + 1;
+    if (!(dot.p.x + extent >= 0 && dot.p.x - extent <= image.width && dot.p.y + extent >= 0 &&
+          dot.p.y - extent <= image.height))
+      return;  // also false for NaN
+    const int x0 = std::max(0, int(dot.p.x - extent)),
+              x1 = std::min(image.width - 1, int(dot.p.x + extent));
+    const int y0 = std::max(0, int(dot.p.y - extent)),
+              y1 = std::min(image.height - 1, int(dot.p.y + extent));
+    for (int y = y0; y <= y1; ++y) {
+      const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
+      __builtin_prefetch(row + 4 * x0, 1);
+      __builtin_prefetch(row + 4 * x1, 1);
+    }
+  };
+  for (std::size_t i = 0; i < std::min(kAhead, batch.dots.size()); ++i) prefetch(batch.dots[i]);
+  for (std::size_t i = 0; i < batch.dots.size(); ++i) {
+    const Dot& dot = batch.dots[i];
+    if (i + kAhead < batch.dots.size()) prefetch(batch.dots[i + kAhead]);
     if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) continue;
     const ChunkColor fill = Pack(dot.color);
     if (!fill.visible && outline_q == 0) continue;

@@ -19,7 +19,8 @@ void AddPath(const std::vector<Vec3>& world, const Camera& camera, Rgba color, f
   line.width = width;
   line.closed = closed;
   line.dash = dash;
-  for (const Vec3& p : world) line.points.push_back(Vec2f(camera.Project(p)));
+  const CameraFrame frame = camera.Frame();
+  for (const Vec3& p : world) line.points.push_back(Vec2f(frame.Project(p)));
   list.items.emplace_back(std::move(line));
 }
 
