@@ -81,15 +81,17 @@ struct ColumnSums {
 
 // --- portable ----------------------------------------------------------------------------------
 
-// Columns [from, width) of a row pair: the luma of rows 1 and 2 and the sums of rows 0..3
+// Columns [from, width) of a row pair: the luma of rows 1 and 2 and the sums of rows 0..3, in
+// separate simple loops, which compilers vectorize for any target
 void RowPair(const std::uint32_t* const rows[4], int from, int width, std::uint8_t* y0,
              std::uint8_t* y1, const ColumnSums& sums) {
+  for (int x = from; x < width; ++x) y0[x] = Luma(rows[1][x]);
+  for (int x = from; x < width; ++x) y1[x] = Luma(rows[2][x]);
+  const std::uint32_t *r0 = rows[0], *r1 = rows[1], *r2 = rows[2], *r3 = rows[3];
   for (int x = from; x < width; ++x) {
-    const std::uint32_t a = rows[0][x], b = rows[1][x], c = rows[2][x], d = rows[3][x];
-    y0[x] = Luma(b);
-    y1[x] = Luma(c);
-    sums.br[x] = BlueRed(a) + 3 * (BlueRed(b) + BlueRed(c)) + BlueRed(d);
-    sums.ga[x] = GreenAlpha(a) + 3 * (GreenAlpha(b) + GreenAlpha(c)) + GreenAlpha(d);
+    sums.br[x] = BlueRed(r0[x]) + 3 * (BlueRed(r1[x]) + BlueRed(r2[x])) + BlueRed(r3[x]);
+    sums.ga[x] =
+        GreenAlpha(r0[x]) + 3 * (GreenAlpha(r1[x]) + GreenAlpha(r2[x])) + GreenAlpha(r3[x]);
   }
 }
 
