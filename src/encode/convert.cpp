@@ -35,7 +35,10 @@ class YuvConverter final : public FrameConverter {
   PreparedFrame convert(const FrameView& frame) override {
     CheckFrame(frame, width_, height_);
     // A fresh frame each time: reusing frames from an AVBufferPool made x264's output differ
-    // from run to run on a busy machine (the test of identical bytes caught it; cause not found)
+    // (the test of identical bytes caught it). Tried on 2026-12-16: the inputs were the same bytes
+    // (hashed whole buffers), with every byte outside the pixels zeroed and 4 KB guards around
+    // the planes, and the second of two encodes in one process still differed, depending on the
+    // working directory, that is on the heap's layout. Cause not found.
     av::FramePtr out = av::AllocFrame(width_, height_, format_);
     YuvPlanes planes;
     for (int k = 0; k < 3; ++k) planes.data[k] = out->data[k], planes.linesize[k] = out->linesize[k];
