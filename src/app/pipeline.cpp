@@ -1,6 +1,7 @@
 #include "app/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -30,9 +31,9 @@
 namespace warpreel {
 namespace {
 
-// Frames that may be finished ahead of the one the encoder waits for, per worker: enough to
-// bridge x264's bursts (a 1080p frame in the window is 3 MB of YUV)
-constexpr int kWindowPerThread = 5;
+// Frames that may be finished ahead of the one the encoder waits for, per worker (a 1080p frame
+// in the window is 3 MB of YUV).
+constexpr int kWindowPerThread = 3;
 
 // How long the encoder thread waits for a worker's frame before drawing it itself: a few times
 // what a frame costs in CPU, so only a worker that is not getting the CPU loses its frame.
@@ -101,8 +102,13 @@ RenderStats RunRender(const RenderJob& job) {
     int window = kWindowPerThread * threads;
     std::int64_t frame_cpu_ns = 0;  // a worker's CPU time per frame, a running mean (under mutex)
 
-    // Draws frame f; writes its per-frame files unless another thread has taken them.
-    auto render = [&](Renderer& r, int f) {
+    // Frames below this one are written or being drawn by the encoder thread: a worker still on
+    // one gives it up between steps, unless it writes the frame's files
+    std::atomic<int> wanted_from{job.first};
+
+    // Draws frame f; writes its per-frame files unless another thread has taken them. A worker
+    // (may_give_up) returns nothing for a frame given up.
+    auto render = [&](Renderer& r, int f, bool may_give_up) -> std::optional<PreparedFrame> {
       DrawList list = composer.frame(static_cast<double>(f) / job.fps);
       PreparedFrame prepared;
       bool files = pass == 0 && (!job.svg_dir.empty() || !job.png_dir.empty());
@@ -110,10 +116,15 @@ RenderStats RunRender(const RenderJob& job) {
         std::lock_guard lock(mutex);
         files = files_taken.insert(f).second;
       }
+      const auto given_up = [&] {
+        return may_give_up && !files && f < wanted_from.load(std::memory_order_relaxed);
+      };
+      if (given_up()) return std::nullopt;
       if (files && !job.svg_dir.empty())
         WriteFileAtomically(FramePath(job.svg_dir, f, "svg"), ToSvg(list));
       if (job.format || (files && !job.png_dir.empty())) {
         const Image& image = r.rasterizer.draw(list);
+        if (given_up()) return std::nullopt;
         if (files && !job.png_dir.empty()) {
           TempOutput png(FramePath(job.png_dir, f, "png"));
           WritePng(image, png.temp_path());
@@ -143,12 +154,13 @@ RenderStats RunRender(const RenderJob& job) {
             f = next_claim++;
           }
           const std::int64_t cpu_before = ThreadCpuNs();
-          PreparedFrame prepared = render(renderer, f);
+          std::optional<PreparedFrame> prepared = render(renderer, f, /*may_give_up=*/true);
+          if (!prepared) continue;  // the encoder thread drew it
           const std::int64_t cpu = ThreadCpuNs() - cpu_before;
           std::lock_guard lock(mutex);
           frame_cpu_ns = frame_cpu_ns ? frame_cpu_ns + (cpu - frame_cpu_ns) / 4 : cpu;
           // The encoder thread may have drawn this frame itself meanwhile
-          if (f >= next_write) done.emplace(f, std::move(prepared));
+          if (f >= next_write) done.emplace(f, std::move(*prepared));
           ready.notify_all();
         }
       } catch (...) {
@@ -204,8 +216,9 @@ RenderStats RunRender(const RenderJob& job) {
           }
         }
         if (draw_here) {
+          wanted_from.store(next_write + 1, std::memory_order_relaxed);
           if (!own) own.emplace();
-          frame = render(*own, next_write);
+          frame = std::move(*render(*own, next_write, /*may_give_up=*/false));
         }
         if (encoder) encoder->write(std::move(frame), pass);
         {
