@@ -79,6 +79,9 @@ struct Timed {
 Timed RunTimed(const std::vector<std::string>& argv);
 /// The median of `runs` runs by wall time; the first failed run if one fails.
 Timed MedianRun(int runs, const std::vector<std::string>& argv);
+/// The median of each command over `runs` rounds that run every command in turn, so that a
+/// machine whose speed drifts slows them alike (their ratios are what the tables compare).
+std::vector<Timed> InterleavedMedians(int runs, const std::vector<std::vector<std::string>>& commands);
 /// True when argv runs and exits with status 0.
 bool Succeeds(const std::vector<std::string>& argv);
 /// This program's own path, to time it as a user runs it.

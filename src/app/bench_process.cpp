@@ -73,14 +73,30 @@ Timed RunTimed(const std::vector<std::string>& argv) {
 }
 
 Timed MedianRun(int runs, const std::vector<std::string>& argv) {
-  std::vector<Timed> all;
-  for (int i = 0; i < runs; ++i) {
-    all.push_back(RunTimed(argv));
-    if (!all.back().ok) return all.back();
+  return InterleavedMedians(runs, {argv}).front();
+}
+
+std::vector<Timed> InterleavedMedians(int runs,
+                                      const std::vector<std::vector<std::string>>& commands) {
+  std::vector<std::vector<Timed>> all(commands.size());
+  std::vector<bool> failed(commands.size(), false);
+  for (int round = 0; round < runs; ++round)
+    for (std::size_t k = 0; k < commands.size(); ++k) {
+      if (failed[k]) continue;
+      all[k].push_back(RunTimed(commands[k]));
+      failed[k] = !all[k].back().ok;
+    }
+  std::vector<Timed> medians;
+  for (std::size_t k = 0; k < commands.size(); ++k) {
+    if (failed[k]) {
+      medians.push_back(all[k].back());
+      continue;
+    }
+    std::sort(all[k].begin(), all[k].end(),
+              [](const Timed& a, const Timed& b) { return a.seconds < b.seconds; });
+    medians.push_back(all[k][all[k].size() / 2]);
   }
-  std::sort(all.begin(), all.end(),
-            [](const Timed& a, const Timed& b) { return a.seconds < b.seconds; });
-  return all[all.size() / 2];
+  return medians;
 }
 
 bool Succeeds(const std::vector<std::string>& argv) {

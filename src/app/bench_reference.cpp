@@ -44,31 +44,39 @@ std::optional<Table> ReferenceTable(const Context& context) {
   const std::string self = SelfPath();
   for (const Size& s : sizes) {
     const std::string out = scratch.file("out.mp4"), y4m = scratch.file("ref.y4m");
-    const Timed ours =
-        MedianRun(runs, {self, "render", scene, "--quality", s.quality, "-o", out, "--quiet"});
-    auto row = [&](const std::string& tool, const Timed& t) {
-      table.rows.push_back({Label(tool), Label(s.size), Number(s.frames, "{:.0f}"),
+    std::vector<std::string> tools = {"warpreel render"};
+    std::vector<std::vector<std::string>> commands = {
+        {self, "render", scene, "--quality", s.quality, "-o", out, "--quiet"}};
+    if (ffmpeg &&
+        RunTimed({self, "render", scene, "--quality", s.quality, "-o", y4m, "--quiet"}).ok) {
+      tools.push_back("ffmpeg from our y4m (floor)");
+      commands.push_back({"ffmpeg", "-y", "-loglevel", "error", "-i", y4m, "-c:v", "libx264",
+                          "-crf", "23", "-preset", "medium", "-pix_fmt", "yuv420p", out});
+    }
+    if (!python.empty()) {
+      tools.push_back("matplotlib FuncAnimation");
+      commands.push_back(
+          {python, script, "--size", s.size, "--fps", std::to_string(s.fps), "-o", out});
+    }
+    const std::vector<Timed> timed = InterleavedMedians(runs, commands);
+    const Timed& ours = timed.front();
+    for (std::size_t k = 0; k < tools.size(); ++k) {
+      const Timed& t = timed[k];
+      table.rows.push_back({Label(tools[k]), Label(s.size), Number(s.frames, "{:.0f}"),
                             t.ok ? Number(t.seconds, "{:.2f}") : Label("failed"),
                             Number(t.peak_mb, "{:.0f}"),
                             t.ok && ours.ok ? Number(t.seconds / ours.seconds, "{:.2f}") : None()});
-    };
-    row("warpreel render", ours);
-    if (ffmpeg &&
-        RunTimed({self, "render", scene, "--quality", s.quality, "-o", y4m, "--quiet"}).ok)
-      row("ffmpeg from our y4m (floor)",
-          MedianRun(runs, {"ffmpeg", "-y", "-loglevel", "error", "-i", y4m, "-c:v", "libx264",
-                           "-crf", "23", "-preset", "medium", "-pix_fmt", "yuv420p", out}));
-    if (!python.empty())
-      row("matplotlib FuncAnimation", MedianRun(runs, {python, script, "--size", s.size, "--fps",
-                                                       std::to_string(s.fps), "-o", out}));
+    }
   }
   table.rows.push_back({Label("Manim CE (reported)"), Label("854x480"), Number(60, "{:.0f}"),
                         Label("17.3"), None(), None()});
   table.rows.push_back({Label("Manim CE (reported)"), Label("1920x1080"), Number(240, "{:.0f}"),
                         Label("64.6"), Label("664"), None()});
   table.notes = {
-      fmt::format("{} of {} run{} each; × warpreel = that tool's time over warpreel's. {}",
-                  runs > 1 ? "median" : "one", runs, runs > 1 ? "s" : "",
+      fmt::format("{}; × warpreel = that tool's time over warpreel's. {}",
+                  runs > 1
+                      ? fmt::format("median of {} rounds, each running every tool in turn", runs)
+                      : std::string("one run each"),
                   context.quick ? "--quick measures 480p15 only." : ""),
       "Manim CE is not installable here (not in Debian, no PyPI access): its rows are the issue's "
       "numbers, reported, "

@@ -5,12 +5,16 @@
 # and drawn by matplotlib (tests/bench/matplotlib_reference.py); then the issue's other targets.
 #
 #   tests/bench/compare.sh                  # WARPREEL=path/to/warpreel to pick the binary
-#   RUNS=5 tests/bench/compare.sh           # hyperfine runs per command (default 3)
+#   RUNS=5 tests/bench/compare.sh           # timed runs per command (default 3)
 #   QUICK=1 tests/bench/compare.sh          # 480p only, no 40 s memory run, no lookahead table
 #
 # Needs hyperfine, ffmpeg and GNU time (/usr/bin/time); python3-matplotlib for the matplotlib
 # rows. Manim CE is not installable here (not in Debian, no PyPI): its numbers are the issue's.
-# Wall times mean little on a busy machine: the load average is printed before and after.
+# Wall times mean little on a busy machine: the load average is printed before and after, and the
+# commands that are compared with each other run in turn, round after round (after one round of
+# warm-up), so that a machine whose speed drifts from minute to minute slows all of them alike;
+# hyperfine runs each command's runs in a block, which turned the same ratio into 0.96 in one run
+# and 1.41 in another.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -51,6 +55,29 @@ peak_of() { /usr/bin/time -f '%M' -o "$work/mem" "$@" > /dev/null 2>&1 && awk '{
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
 rows=()
 dots_rows=()
+
+# interleaved CSV NAME CMD [NAME CMD ...]: RUNS rounds of every command in turn after a warm-up
+# round; writes "name,mean,sd" (s) to CSV, as hyperfine's --export-csv does, and prints them.
+interleaved() {
+  local csv=$1 round i t0 t1
+  shift
+  local -a names=() cmds=()
+  while (($#)); do names+=("$1") cmds+=("$2") && shift 2; done
+  local -A times=()
+  for ((round = 0; round <= RUNS; ++round)); do
+    for i in "${!names[@]}"; do
+      t0=$(date +%s.%N)
+      bash -c "${cmds[$i]}" > /dev/null 2>&1 || { echo "compare.sh: failed: ${cmds[$i]}" >&2 && exit 1; }
+      t1=$(date +%s.%N)
+      ((round == 0)) || times[${names[$i]}]+="$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }') "
+    done
+  done
+  for i in "${!names[@]}"; do echo "${names[$i]} ${times[${names[$i]}]}"; done | awk '{
+    n = NF - 1; s = 0; for (i = 2; i <= NF; ++i) s += $i; m = s / n
+    v = 0; for (i = 2; i <= NF; ++i) v += ($i - m) ^ 2
+    printf "%s,%.4f,%.4f\n", $1, m, (n > 1 ? sqrt(v / (n - 1)) : 0) }' > "$csv"
+  awk -F, '{ printf "  %-12s %.3f ± %.3f s\n", $1 ":", $2, $3 }' "$csv"
+}
 row() { rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "$@")"); }
 
 # 1. The reference scene against the peers ------------------------------------------------------
@@ -60,11 +87,11 @@ declare -A ours floor peer mem_ours mem_floor mem_peer
 for entry in "${sizes[@]}"; do
   read -r quality size fps <<< "$entry"
   "$W" render "$scene" --quality "$quality" -o "$work/ref_$quality.y4m" --quiet
-  commands=(-n warpreel "$W render $scene --quality $quality -o $work/w.mp4 --quiet"
-            -n floor "ffmpeg -y -loglevel error -i $work/ref_$quality.y4m ${x264[*]} $work/f.mp4")
-  [[ -n $PY ]] && commands+=(-n matplotlib "$PY $here/matplotlib_reference.py --size $size --fps $fps -o $work/m.mp4")
-  echo "== reference scene, $size at $fps fps"
-  hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/ref_$quality.csv" "${commands[@]}" | grep -E 'Benchmark|Time'
+  commands=(warpreel "$W render $scene --quality $quality -o $work/w.mp4 --quiet"
+            floor "ffmpeg -y -loglevel error -i $work/ref_$quality.y4m ${x264[*]} $work/f.mp4")
+  [[ -n $PY ]] && commands+=(matplotlib "$PY $here/matplotlib_reference.py --size $size --fps $fps -o $work/m.mp4")
+  echo "== reference scene, $size at $fps fps ($RUNS interleaved rounds)"
+  interleaved "$work/ref_$quality.csv" "${commands[@]}"
   ours[$quality]=$(stat_of "$work/ref_$quality.csv" warpreel)
   floor[$quality]=$(stat_of "$work/ref_$quality.csv" floor)
   mem_ours[$quality]=$(peak_of "$W" render "$scene" --quality "$quality" -o "$work/w.mp4" --quiet)
@@ -80,11 +107,10 @@ done
 if [[ $QUICK != 1 ]]; then
   "$W" render "$scene" --quality final --set points.count=10000 -o "$work/dots.y4m" --quiet
   for preset in ultrafast veryfast medium; do
-    echo "== 10k dots, 1920x1080 at 60 fps, preset $preset"
-    hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/dots_$preset.csv" \
-      -n warpreel "$W render $scene --quality final --set points.count=10000 --preset $preset -o $work/w.mp4 --quiet" \
-      -n floor "ffmpeg -y -loglevel error -i $work/dots.y4m -c:v libx264 -crf 23 -preset $preset -pix_fmt yuv420p $work/f.mp4" \
-      | grep -E 'Benchmark|Time'
+    echo "== 10k dots, 1920x1080 at 60 fps, preset $preset ($RUNS interleaved rounds)"
+    interleaved "$work/dots_$preset.csv" \
+      warpreel "$W render $scene --quality final --set points.count=10000 --preset $preset -o $work/w.mp4 --quiet" \
+      floor "ffmpeg -y -loglevel error -i $work/dots.y4m -c:v libx264 -crf 23 -preset $preset -pix_fmt yuv420p $work/f.mp4"
     read -r a _ <<< "$(stat_of "$work/dots_$preset.csv" warpreel)"
     read -r b _ <<< "$(stat_of "$work/dots_$preset.csv" floor)"
     r=$(ratio "$a" "$b")
