@@ -4,7 +4,10 @@ namespace warpreel {
 
 Vec3 Camera::ViewDirection() const {
   double e = glm::radians(elevation_deg), a = glm::radians(azimuth_deg);
-  return {std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)};
+  // Straight above (or below), exactly: cos(pi/2) is 6e-17, which gave a planar stage seen from
+  // above a depth of 6e-17 y, and so a full back-to-front sort by y on every frame
+  const double horizontal = std::abs(elevation_deg) == 90 ? 0.0 : std::cos(e);
+  return {horizontal * std::cos(a), horizontal * std::sin(a), std::sin(e)};
 }
 
 CameraFrame Camera::Frame() const {
