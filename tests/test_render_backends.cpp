@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "render/dot_blit.h"
 #include "render/dot_sprites.h"
 #include "render/raster.h"
 #include "render/svg.h"
@@ -346,4 +347,24 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
       CHECK(s.ring == fresh.ring);
     }
   CHECK(tiny.bytes() < 200000);
+}
+
+TEST_CASE("the AVX2 and the portable dot blend give the same pixels", "[render]") {
+  // Random translucent dots of many radii and subpixel offsets, rimmed, some across the edges
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0, 1);
+  DotBatch batch;
+  batch.outline = 0.9f;
+  for (int i = 0; i < 3000; ++i)
+    batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
+                          Rgba{u(rng), u(rng), u(rng), 0.2f + 0.8f * u(rng)}});
+  Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120)}, portable = fast;
+  for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
+    fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
+  portable = fast;
+  DotSprites sprites;
+  BlitDots(batch, fast, sprites);
+  BlitDots(batch, portable, sprites, /*portable=*/true);
+  CHECK(fast.pixels != std::vector<std::uint8_t>(fast.pixels.size(), 0));
+  CHECK(fast.pixels == portable.pixels);
 }

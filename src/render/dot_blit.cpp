@@ -5,6 +5,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "render/raster_color.h"
 
 namespace warpreel {
@@ -58,9 +62,13 @@ inline void OverPart(std::uint8_t* d, const std::uint8_t* cover, const ChunkColo
 }
 
 /// Blends sprite s with its top-left pixel at (x0, y0), clipped to the image: the fill, then
-/// the rim over it, chunk by chunk while the pixels are in cache.
-void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
-                Image& image) {
+/// the rim over it, chunk by chunk while the pixels are in cache. Whole chunks go through
+/// full(d, cover, ring), ring null without a rim; always inlined, so that the AVX2 caller's
+/// full() is inlined too.
+template <class Full>
+[[gnu::always_inline]] inline void ForEachChunk(const DotSprite& s, int x0, int y0,
+                                                const ChunkColor& fill, const ChunkColor& rim,
+                                                Image& image, Full full) {
   const int row_begin = std::max(0, -y0), row_end = std::min(s.size, image.height - y0);
   const bool has_ring = !s.ring.empty();
   for (int sy = row_begin; sy < row_end; ++sy) {
@@ -71,8 +79,7 @@ void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, cons
       const std::uint8_t* cover = s.fill.data() + sprite_row + 4 * sx;
       const std::uint8_t* ring = has_ring ? s.ring.data() + sprite_row + 4 * sx : nullptr;
       if (x >= 0 && x + kDotChunk <= image.width) {
-        OverChunk(row + 4 * x, cover, fill);
-        if (has_ring) OverChunk(row + 4 * x, ring, rim);
+        full(row + 4 * x, cover, ring);
         continue;
       }
       // A chunk across the image's left or right edge: blend only its pixels inside.
@@ -85,6 +92,65 @@ void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, cons
   }
 }
 
+void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
+                Image& image) {
+  ForEachChunk(s, x0, y0, fill, rim, image,
+               [&](std::uint8_t* d, const std::uint8_t* cover, const std::uint8_t* ring) {
+                 OverChunk(d, cover, fill);
+                 if (ring) OverChunk(d, ring, rim);
+               });
+}
+
+#if defined(__x86_64__)
+// The same arithmetic as OverByte on a chunk's 16 bytes widened to 16 bits in one AVX2
+// register (SSE2 needs two), the fill and the rim blended before the pixels are stored again.
+#define WARPREEL_AVX2 __attribute__((target("avx2")))
+
+WARPREEL_AVX2 inline __m256i Div255x16(__m256i x) {
+  x = _mm256_add_epi16(x, _mm256_set1_epi16(128));
+  return _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
+}
+
+WARPREEL_AVX2 inline __m256i Widen(const std::uint8_t* p) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+WARPREEL_AVX2 inline __m256i Over16(__m256i d, __m256i c, __m256i s, __m256i a) {
+  const __m256i keep =
+      _mm256_sub_epi16(_mm256_set1_epi16(255), Div255x16(_mm256_mullo_epi16(c, a)));
+  return _mm256_add_epi16(Div255x16(_mm256_mullo_epi16(c, s)),
+                          Div255x16(_mm256_mullo_epi16(d, keep)));
+}
+
+WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill,
+                                  const ChunkColor& rim, Image& image) {
+  const __m256i fill_s = Widen(fill.channel), fill_a = Widen(fill.alpha);
+  const __m256i rim_s = Widen(rim.channel), rim_a = Widen(rim.alpha);
+  ForEachChunk(
+      s, x0, y0, fill, rim, image,
+      [&](std::uint8_t* d, const std::uint8_t* cover, const std::uint8_t* ring) WARPREEL_AVX2 {
+        __m256i px = Over16(Widen(d), Widen(cover), fill_s, fill_a);
+        if (ring) px = Over16(px, Widen(ring), rim_s, rim_a);
+        // Values are <= 255: pack the two 128-bit halves' words into 16 bytes
+        const __m256i bytes = _mm256_permute4x64_epi64(_mm256_packus_epi16(px, px), 0x08);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(d), _mm256_castsi256_si128(bytes));
+      });
+}
+
+bool HasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#else
+void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill,
+                    const ChunkColor& rim, Image& image) {
+  BlitSprite(s, x0, y0, fill, rim, image);
+}
+bool HasAvx2() {
+  return false;
+}
+#endif
+
 /// v in 1/kDotSubpixels px, at least one step (a dot never vanishes by rounding).
 int Quantise(float v) {
   return std::max(1, static_cast<int>(std::lround(v * kDotSubpixels)));
@@ -92,7 +158,8 @@ int Quantise(float v) {
 
 }  // namespace
 
-void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites) {
+void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool portable) {
+  const bool avx2 = !portable && HasAvx2();
   const ChunkColor rim = Pack(batch.outline_color);
   const float outline =
       batch.outline > 0 && rim.visible ? std::min(batch.outline, kMaxDotRadius) : 0;
@@ -134,7 +201,7 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites) {
     static_assert(kDotSubpixels == 16);
     const int ix = static_cast<int>(qx >> 4), iy = static_cast<int>(qy >> 4);
     const DotSprite& s = sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15));
-    BlitSprite(s, ix - s.reach, iy - s.reach, fill, rim, image);
+    (avx2 ? BlitSpriteAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, fill, rim, image);
   }
 }
 
