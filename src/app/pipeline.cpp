@@ -14,7 +14,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <thread>
 
 #include <sys/resource.h>
@@ -55,9 +54,8 @@ std::string FramePath(const std::string& dir, int frame, const char* ext) {
 
 /// Lowers the calling thread's priority to the lowest (Linux: the nice value is per thread).
 void YieldToEncoder() {
-  if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19) != 0) {
-    // A hint only: a thread that cannot lower its priority still renders
-  }
+  // A hint only: a thread that cannot lower its priority still renders
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19);
 }
 
 }  // namespace
@@ -95,7 +93,6 @@ RenderStats RunRender(const RenderJob& job) {
     std::mutex mutex;
     std::condition_variable ready, room;
     std::map<int, PreparedFrame> done;  // finished frames waiting for their turn
-    std::set<int> files_taken;          // frames whose PNG/SVG some thread writes
     int next_claim = job.first, next_write = job.first;
     std::exception_ptr failure;
     bool stop = false;
@@ -106,18 +103,15 @@ RenderStats RunRender(const RenderJob& job) {
     // one gives it up between steps, unless it writes the frame's files
     std::atomic<int> wanted_from{job.first};
 
-    // Draws frame f; writes its per-frame files unless another thread has taken them. A worker
-    // (may_give_up) returns nothing for a frame given up.
-    auto render = [&](Renderer& r, int f, bool may_give_up) -> std::optional<PreparedFrame> {
+    // Draws frame f. Its claimer (a worker, or the encoder thread taking a frame no worker has)
+    // writes its per-frame files; the encoder thread drawing a claimed frame too does not. A
+    // claimer without files to write returns nothing for a frame the encoder thread took over.
+    auto render = [&](Renderer& r, int f, bool claimer) -> std::optional<PreparedFrame> {
       DrawList list = composer.frame(static_cast<double>(f) / job.fps);
       PreparedFrame prepared;
-      bool files = pass == 0 && (!job.svg_dir.empty() || !job.png_dir.empty());
-      if (files) {
-        std::lock_guard lock(mutex);
-        files = files_taken.insert(f).second;
-      }
+      const bool files = claimer && pass == 0 && (!job.svg_dir.empty() || !job.png_dir.empty());
       const auto given_up = [&] {
-        return may_give_up && !files && f < wanted_from.load(std::memory_order_relaxed);
+        return claimer && !files && f < wanted_from.load(std::memory_order_relaxed);
       };
       if (given_up()) return std::nullopt;
       if (files && !job.svg_dir.empty())
@@ -154,7 +148,7 @@ RenderStats RunRender(const RenderJob& job) {
             f = next_claim++;
           }
           const std::int64_t cpu_before = ThreadCpuNs();
-          std::optional<PreparedFrame> prepared = render(renderer, f, /*may_give_up=*/true);
+          std::optional<PreparedFrame> prepared = render(renderer, f, /*claimer=*/true);
           if (!prepared) continue;  // the encoder thread drew it
           const std::int64_t cpu = ThreadCpuNs() - cpu_before;
           std::lock_guard lock(mutex);
@@ -193,7 +187,7 @@ RenderStats RunRender(const RenderJob& job) {
       auto waiting_since = std::chrono::steady_clock::now();
       while (next_write < job.last) {
         PreparedFrame frame;
-        bool draw_here = false;
+        enum class Draw { No, Claimed, Taken } draw = Draw::No;
         {
           std::unique_lock lock(mutex);
           auto deadline = waiting_since + Patience(frame_cpu_ns);
@@ -207,18 +201,18 @@ RenderStats RunRender(const RenderJob& job) {
             frame = std::move(it->second);
             done.erase(it);
           } else if (next_claim == next_write) {
-            ++next_claim;  // no worker has it: take it
-            draw_here = true;
+            ++next_claim;  // no worker has it: claim it
+            draw = Draw::Claimed;
           } else if (std::chrono::steady_clock::now() >= deadline) {
-            draw_here = true;  // a worker has it but is slow: draw it too, first one wins
+            draw = Draw::Taken;  // a worker has it but is slow: take it over
           } else {
             continue;
           }
         }
-        if (draw_here) {
-          wanted_from.store(next_write + 1, std::memory_order_relaxed);
+        if (draw == Draw::Taken) wanted_from.store(next_write + 1, std::memory_order_relaxed);
+        if (draw != Draw::No) {
           if (!own) own.emplace();
-          frame = std::move(*render(*own, next_write, /*may_give_up=*/false));
+          frame = std::move(*render(*own, next_write, /*claimer=*/draw == Draw::Claimed));
         }
         if (encoder) encoder->write(std::move(frame), pass);
         {

@@ -21,8 +21,4 @@ Vec2 Camera::Project(const Vec3& p) const {
   return Frame().Project(p);
 }
 
-double Camera::Depth(const Vec3& p) const {
-  return Frame().Depth(p);
-}
-
 }  // namespace warpreel

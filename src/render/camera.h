@@ -28,8 +28,6 @@ struct Camera {
 
   /// Screen position (px, y down) of a world point.
   Vec2 Project(const Vec3& p) const;
-  /// Distance towards the eye: larger is nearer, for sorting back to front.
-  double Depth(const Vec3& p) const;
   /// The unit vector from the target towards the eye.
   Vec3 ViewDirection() const;
   /// The same projection for many points.
