@@ -358,7 +358,7 @@ TEST_CASE("the AVX2 and the portable dot blend give the same pixels", "[render]"
   for (int i = 0; i < 3000; ++i)
     batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
                           Rgba{u(rng), u(rng), u(rng), 0.2f + 0.8f * u(rng)}});
-  Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120)}, portable = fast;
+  Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120), {}}, portable = fast;
   for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
     fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
   portable = fast;

@@ -127,7 +127,8 @@ RenderStats RunRender(const RenderJob& job) {
         if (job.format) {
           if (!r.converter) r.converter = encoder_ready.get()->make_converter(pass);
           prepared =
-              r.converter->convert({image.pixels.data(), image.stride, image.width, image.height});
+              r.converter->convert(
+                  {image.pixels.data(), image.stride, image.width, image.height, &image.damage});
         }
       }
       return prepared;

@@ -43,7 +43,8 @@ class YuvConverter final : public FrameConverter {
     YuvPlanes planes;
     for (int k = 0; k < 3; ++k) planes.data[k] = out->data[k], planes.linesize[k] = out->linesize[k];
     if (format_ == AV_PIX_FMT_YUV420P)
-      ArgbToYuv420(frame.data, frame.stride, width_, height_, planes, scratch_);
+      ArgbToYuv420(frame.data, frame.stride, width_, height_, planes, scratch_, YuvPath::Fastest,
+                   frame.damage);
     else
       ArgbToYuv444(frame.data, frame.stride, width_, height_, planes);
     return MakePreparedFrame(std::move(out));

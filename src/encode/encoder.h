@@ -11,6 +11,8 @@
 #include <string_view>
 #include <utility>
 
+#include "render/damage.h"
+
 namespace warpreel {
 
 enum class VideoFormat { Mp4, Webm, Gif, Y4m };
@@ -38,6 +40,9 @@ struct FrameView {
   const std::uint8_t* data = nullptr;
   int stride = 0;
   int width = 0, height = 0;
+  /// Where the frame may differ from its background (render/damage.h), or null: lets the YUV
+  /// conversion skip the rest.
+  const Damage* damage = nullptr;
 };
 
 /// A frame converted for the encoder (YUV planes, or RGB for the GIF palette). Opaque: the

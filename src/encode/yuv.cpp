@@ -97,15 +97,19 @@ void RowPair(const std::uint32_t* const rows[4], int from, int width, std::uint8
 
 // Chroma sample i sits on luma column 2i and takes columns 2i-1, 2i, 2i+1 weighted 1 2 1; the
 // sums start one column early (index = column + 1), with the edge columns repeated.
+/// Cb and Cr of one 4:2:0 sample from its filtered sums of 32 pixels' B,R and G,A halves.
+inline void Chroma(std::uint32_t br, std::uint32_t ga, std::uint8_t& cb, std::uint8_t& cr) {
+  const std::int32_t b = Low(br), r = High(br), g = Low(ga);
+  cb = Clamp8((kCbB * b + kCbG * g + kCbR * r + kChromaOffset) >> kChromaShift);
+  cr = Clamp8((kCrB * b + kCrG * g + kCrR * r + kChromaOffset) >> kChromaShift);
+}
+
 void ChromaRow(const ColumnSums& sums, int from, int chroma_width, std::uint8_t* cb,
                std::uint8_t* cr) {
   for (int i = from; i < chroma_width; ++i) {
     const int c = 2 * i + 1;
-    const std::uint32_t br = sums.br[c - 1] + 2 * sums.br[c] + sums.br[c + 1];
-    const std::uint32_t ga = sums.ga[c - 1] + 2 * sums.ga[c] + sums.ga[c + 1];
-    const std::int32_t b = Low(br), r = High(br), g = Low(ga);
-    cb[i] = Clamp8((kCbB * b + kCbG * g + kCbR * r + kChromaOffset) >> kChromaShift);
-    cr[i] = Clamp8((kCrB * b + kCrG * g + kCrR * r + kChromaOffset) >> kChromaShift);
+    Chroma(sums.br[c - 1] + 2 * sums.br[c] + sums.br[c + 1],
+           sums.ga[c - 1] + 2 * sums.ga[c] + sums.ga[c + 1], cb[i], cr[i]);
   }
 }
 
@@ -242,13 +246,68 @@ bool YuvHasSimd() {
   return CpuHasAvx2();
 }
 
+namespace {
+
+/// Columns [begin, end) of a row pair that may hold something other than the background.
+struct Run {
+  int begin, end;
+};
+
+// A run's luma and column sums are computed this far beyond it: past the one column its chroma
+// samples' filter reaches, rounded to the vector step, so a run starts on a 32-pixel boundary.
+constexpr int kRunMargin = 32;
+static_assert(Damage::kTileWidth % kRunMargin == 0 && Damage::kTileHeight % 2 == 0);
+
+/// The runs of row pair j (rows 2j and 2j + 1, whose chroma also reads rows 2j - 1 and 2j + 2):
+/// the dirty tiles of those rows, merged where their margins would meet. Without damage, the
+/// whole row.
+void DirtyRuns(const Damage* damage, int j, int width, int height, std::vector<Run>& runs) {
+  runs.clear();
+  if (!damage) {
+    runs.push_back({0, width});
+    return;
+  }
+  const int top = std::max(0, 2 * j - 1) / Damage::kTileHeight;
+  const int bottom = std::min(height - 1, 2 * j + 2) / Damage::kTileHeight;
+  const auto dirty = [&](int c) {
+    for (int r = top; r <= bottom; ++r)
+      if (damage->dirty(c, r)) return true;
+    return false;
+  };
+  for (int c = 0; c < damage->columns;) {
+    if (!dirty(c)) {
+      ++c;
+      continue;
+    }
+    int end = c + 1;
+    while (end < damage->columns && dirty(end)) ++end;
+    const Run run{c * Damage::kTileWidth, std::min(width, end * Damage::kTileWidth)};
+    if (!runs.empty() && run.begin - runs.back().end <= 2 * kRunMargin)
+      runs.back().end = run.end;
+    else
+      runs.push_back(run);
+    c = end;
+  }
+}
+
+}  // namespace
+
 void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
-                  std::vector<std::uint32_t>& scratch, YuvPath path) {
+                  std::vector<std::uint32_t>& scratch, YuvPath path, const Damage* damage) {
+  if (damage && !(damage->known && damage->width == width && damage->height == height))
+    damage = nullptr;  // no claim about these pixels: convert them all
   // Column sums for columns -1 .. width
   scratch.resize(static_cast<std::size_t>(2) * (width + 2));
   const ColumnSums sums{scratch.data(), scratch.data() + width + 2};
   const ColumnSums interior{sums.br + 1, sums.ga + 1};
   const bool simd = path == YuvPath::Fastest && CpuHasAvx2();
+  // What the conversion of a clean tile's pixels gives: a sample whose filter reads only
+  // background pixels sums 32 of them (weights 1 3 3 1 down, 1 2 1 across)
+  const std::uint32_t background = damage ? damage->background : 0;
+  const std::uint8_t luma_bg = Luma(background);
+  std::uint8_t cb_bg, cr_bg;
+  Chroma(32 * BlueRed(background), 32 * GreenAlpha(background), cb_bg, cr_bg);
+  std::vector<Run> runs;
   // One pass down the picture, two rows at a time, while the four rows chroma reads are in cache
   for (int j = 0; j < height / 2; ++j) {
     const std::uint32_t* rows[4];
@@ -257,18 +316,45 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
     std::uint8_t* y1 = PlaneRow(out, 0, 2 * j + 1);
     std::uint8_t* cb = PlaneRow(out, 1, j);
     std::uint8_t* cr = PlaneRow(out, 2, j);
-    int done = 0, chroma = 0;
+    DirtyRuns(damage, j, width, height, runs);
+    int luma_done = 0, chroma_done = 0;  // columns and samples written so far
+    for (const Run& run : runs) {
+      const int from = std::max(0, run.begin - kRunMargin),
+                to = std::min(width, run.end + kRunMargin);
+      std::memset(y0 + luma_done, luma_bg, from - luma_done);
+      std::memset(y1 + luma_done, luma_bg, from - luma_done);
+      int done = from;
 #ifdef WARPREEL_YUV_AVX2
-    if (simd) done = RowPairAvx2(rows, width, y0, y1, interior);
+      if (simd) {
+        const std::uint32_t* shifted[4] = {rows[0] + from, rows[1] + from, rows[2] + from,
+                                           rows[3] + from};
+        done += RowPairAvx2(shifted, to - from, y0 + from, y1 + from,
+                            {interior.br + from, interior.ga + from});
+      }
 #endif
-    RowPair(rows, done, width, y0, y1, interior);
-    // Column -1 and column width repeat the edge columns
-    sums.br[0] = sums.br[1], sums.ga[0] = sums.ga[1];
-    sums.br[width + 1] = sums.br[width], sums.ga[width + 1] = sums.ga[width];
+      RowPair(rows, done, to, y0, y1, interior);
+      luma_done = to;
+      // Column -1 and column width repeat the edge columns
+      if (from == 0) sums.br[0] = sums.br[1], sums.ga[0] = sums.ga[1];
+      if (to == width) sums.br[width + 1] = sums.br[width], sums.ga[width + 1] = sums.ga[width];
+      // Sample i filters columns 2i - 1 .. 2i + 1: the run's columns reach samples
+      // begin / 2 .. end / 2, and their filters the columns begin - 1 .. end + 1, in the margin
+      const int first = run.begin / 2, last = std::min(width / 2, run.end / 2 + 1);
+      std::memset(cb + chroma_done, cb_bg, first - chroma_done);
+      std::memset(cr + chroma_done, cr_bg, first - chroma_done);
+      int chroma = first;
 #ifdef WARPREEL_YUV_AVX2
-    if (simd) chroma = ChromaRowAvx2(sums, width / 2, cb, cr);
+      if (simd)
+        chroma += ChromaRowAvx2({sums.br + 2 * first, sums.ga + 2 * first}, last - first,
+                                cb + first, cr + first);
 #endif
-    ChromaRow(sums, chroma, width / 2, cb, cr);
+      ChromaRow(sums, chroma, last, cb, cr);
+      chroma_done = last;
+    }
+    std::memset(y0 + luma_done, luma_bg, width - luma_done);
+    std::memset(y1 + luma_done, luma_bg, width - luma_done);
+    std::memset(cb + chroma_done, cb_bg, width / 2 - chroma_done);
+    std::memset(cr + chroma_done, cr_bg, width / 2 - chroma_done);
   }
 }
 

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/damage.h"
+
 namespace warpreel {
 
 struct YuvPlanes {
@@ -22,9 +24,12 @@ struct YuvPlanes {
 /// portable loops. Both give the same bytes; tests compare them.
 enum class YuvPath { Fastest, Portable };
 
-/// width and height even. scratch is reused between calls (one per thread).
+/// width and height even. scratch is reused between calls (one per thread). With damage known
+/// for this size, only the pixels near its dirty tiles are converted, and the rest gets the
+/// background's code values: the same bytes, as long as the clean tiles hold the background.
 void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
-                  std::vector<std::uint32_t>& scratch, YuvPath path = YuvPath::Fastest);
+                  std::vector<std::uint32_t>& scratch, YuvPath path = YuvPath::Fastest,
+                  const Damage* damage = nullptr);
 
 /// Full-resolution chroma, no filtering.
 void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height,

@@ -160,6 +160,7 @@ int Quantise(float v) {
 
 void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool portable) {
   const bool avx2 = !portable && HasAvx2();
+  const bool track = image.damage.known;
   const ChunkColor rim = Pack(batch.outline_color);
   const float outline =
       batch.outline > 0 && rim.visible ? std::min(batch.outline, kMaxDotRadius) : 0;
@@ -202,6 +203,8 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool por
     const int ix = static_cast<int>(qx >> 4), iy = static_cast<int>(qy >> 4);
     const DotSprite& s = sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15));
     (avx2 ? BlitSpriteAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, fill, rim, image);
+    if (track)
+      image.damage.mark(ix - s.reach, iy - s.reach, ix - s.reach + s.pitch, iy - s.reach + s.size);
   }
 }
 

@@ -15,8 +15,8 @@
 #include <type_traits>
 
 #include "render/dot_blit.h"
-#include "render/png_memory.h"
 #include "render/dot_sprites.h"
+#include "render/png_memory.h"
 #include "render/raster_text.h"
 
 namespace warpreel {
@@ -43,7 +43,8 @@ void AdviseHugePages(void* data, std::size_t bytes) {
   constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
   std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
   std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint only
+  if (end > begin)
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint only
 }
 
 /// A Cairo image surface over image's own pixels (no copy).
@@ -59,7 +60,7 @@ SurfacePtr SurfaceOver(const Image& image) {
   return surface;
 }
 
-void DrawPolyline(cairo_t* cr, const Polyline& line) {
+void DrawPolyline(cairo_t* cr, const Polyline& line, Damage& damage) {
   if (line.points.size() < 2 || !(line.width > 0)) return;
   for (Vec2f p : line.points)
     if (!Finite(p)) return;  // the SVG writer skips the same lines
@@ -73,14 +74,42 @@ void DrawPolyline(cairo_t* cr, const Polyline& line) {
   cairo_set_dash(cr, &dash, line.dash > 0 ? 1 : 0, 0);
   SetSourceColor(cr, line.color);
   cairo_stroke(cr);
+  // A miter reaches at most miter limit (4) x half the width from its corner; a pixel more for
+  // the antialiased edge
+  Vec2f lo = line.points[0], hi = lo;
+  for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  damage.mark(lo.x, lo.y, hi.x, hi.y, 2.0 * line.width + 1);
 }
 
-void DrawRect(cairo_t* cr, const Rect& rect) {
+void DrawRect(cairo_t* cr, const Rect& rect, Damage& damage) {
   if (!Finite(rect.p0) || !Finite(rect.p1)) return;
   const double x = std::min(rect.p0.x, rect.p1.x), y = std::min(rect.p0.y, rect.p1.y);
-  cairo_rectangle(cr, x, y, std::abs(rect.p1.x - rect.p0.x), std::abs(rect.p1.y - rect.p0.y));
+  const double w = std::abs(rect.p1.x - rect.p0.x), h = std::abs(rect.p1.y - rect.p0.y);
+  cairo_rectangle(cr, x, y, w, h);
   SetSourceColor(cr, rect.fill);
   cairo_fill(cr);
+  damage.mark(x, y, x + w, y + h, 1);
+}
+
+/// Sets every pixel of the tiles damage marks to its background.
+void ClearTiles(Image& image, const Damage& damage) {
+  for (int r = 0; r < damage.rows; ++r)
+    for (int c = 0; c < damage.columns;) {
+      if (!damage.dirty(c, r)) {
+        ++c;
+        continue;
+      }
+      int end = c;
+      while (end < damage.columns && damage.dirty(end, r)) ++end;
+      const int x0 = c * Damage::kTileWidth, x1 = std::min(image.width, end * Damage::kTileWidth);
+      const int y1 = std::min(image.height, (r + 1) * Damage::kTileHeight);
+      for (int y = r * Damage::kTileHeight; y < y1; ++y) {
+        auto* row =
+            reinterpret_cast<std::uint32_t*>(image.pixels.data() + std::size_t(y) * image.stride);
+        std::fill(row + x0, row + x1, damage.background);
+      }
+      c = end;
+    }
 }
 
 }  // namespace
@@ -91,6 +120,9 @@ struct Rasterizer::Impl {
   ContextPtr cr;
   DotSprites sprites;
   TextPainter text;
+  /// The last frame was drawn to the end on last_background, so image.damage holds for it.
+  bool last_complete = false;
+  Rgba last_background;
 
   /// Reallocates the image and the Cairo objects over it when the frame size changes.
   void resize(int width, int height) {
@@ -99,6 +131,7 @@ struct Rasterizer::Impl {
       throw std::invalid_argument(fmt::format("cannot rasterise a {}x{} frame", width, height));
     cr.reset();
     surface.reset();
+    last_complete = false;
     image.width = width;
     image.height = height;
     image.stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, width);
@@ -113,15 +146,31 @@ struct Rasterizer::Impl {
     cr.reset(cairo_create(surface.get()));
   }
 
-  /// Resets the state a previous frame (or a failed one) may have left in the context.
+  /// Resets the state a previous frame (or a failed one) may have left in the context, and the
+  /// pixels to the background: only the tiles the last frame drew on, when it was drawn whole
+  /// on the same background.
   void begin_frame(const Rgba& background) {
     if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) cr.reset(cairo_create(surface.get()));
     cairo_t* c = cr.get();
     cairo_identity_matrix(c);
     cairo_reset_clip(c);
-    cairo_set_operator(c, CAIRO_OPERATOR_SOURCE);
-    SetSourceColor(c, background);
-    cairo_paint(c);
+    const bool partial = last_complete && image.damage.known && background == last_background;
+    last_complete = false;
+    if (partial) {
+      cairo_surface_flush(surface.get());
+      ClearTiles(image, image.damage);
+      cairo_surface_mark_dirty(surface.get());
+    } else {
+      cairo_set_operator(c, CAIRO_OPERATOR_SOURCE);
+      SetSourceColor(c, background);
+      cairo_paint(c);
+      cairo_surface_flush(surface.get());
+      std::uint32_t pixel;  // a solid paint: every pixel is the same
+      std::memcpy(&pixel, image.pixels.data(), sizeof pixel);
+      image.damage.background = pixel;
+      last_background = background;
+    }
+    image.damage.reset(image.width, image.height, image.damage.background);
     cairo_set_operator(c, CAIRO_OPERATOR_OVER);
     cairo_set_antialias(c, CAIRO_ANTIALIAS_DEFAULT);
     cairo_set_line_cap(c, CAIRO_LINE_CAP_BUTT);
@@ -136,9 +185,12 @@ struct Rasterizer::Impl {
     BlitDots(batch, image, sprites);
     cairo_surface_mark_dirty(surface.get());
   }
-  void draw(const Polyline& line) { DrawPolyline(cr.get(), line); }
-  void draw(const Rect& rect) { DrawRect(cr.get(), rect); }
-  void draw(const Text& t) { text.draw(cr.get(), t); }
+  void draw(const Polyline& line) { DrawPolyline(cr.get(), line, image.damage); }
+  void draw(const Rect& rect) { DrawRect(cr.get(), rect, image.damage); }
+  void draw(const Text& t) {
+    if (const auto ink = text.draw(cr.get(), t))
+      image.damage.mark(ink->x0, ink->y0, ink->x1, ink->y1, 2);  // antialiased glyph edges
+  }
 };
 
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
@@ -153,6 +205,7 @@ const Image& Rasterizer::draw(const DrawList& list) {
   if (cairo_status_t status = cairo_status(impl_->cr.get()); status != CAIRO_STATUS_SUCCESS)
     throw std::runtime_error(
         fmt::format("Cairo failed to draw a frame: {}", cairo_status_to_string(status)));
+  impl_->last_complete = true;
   return impl_->image;
 }
 
@@ -171,7 +224,8 @@ void WritePng(const Image& image, const std::string& path) {
   if (file && std::fclose(file) != 0 && written) written = false, saved = errno;
   if (!written) {
     std::remove(partial.c_str());
-    throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(saved ? saved : EIO)));
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {}", path, std::strerror(saved ? saved : EIO)));
   }
   std::error_code error;
   std::filesystem::rename(partial, path, error);

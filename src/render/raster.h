@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "render/damage.h"
 #include "render/drawlist.h"
 
 namespace warpreel {
@@ -15,6 +16,8 @@ struct Image {
   int width = 0, height = 0;
   int stride = 0;  ///< bytes per row
   std::vector<std::uint8_t> pixels;
+  /// The tiles that may differ from the background (known only for a Rasterizer's frames).
+  Damage damage;
 };
 
 /// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.

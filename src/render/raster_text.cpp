@@ -85,10 +85,10 @@ cairo_font_face_t* TextPainter::face(bool bold) {
   return f;
 }
 
-void TextPainter::draw(cairo_t* cr, const Text& text) {
+std::optional<TextPainter::Ink> TextPainter::draw(cairo_t* cr, const Text& text) {
   if (text.utf8.empty() || !(text.size > 0) || !std::isfinite(text.size) ||
       !std::isfinite(text.p.x) || !std::isfinite(text.p.y))
-    return;
+    return std::nullopt;
   if (!options_) {
     // Explicit, so neither the surface's nor the machine's defaults reach the pixels.
     options_ = cairo_font_options_create();
@@ -101,16 +101,17 @@ void TextPainter::draw(cairo_t* cr, const Text& text) {
   cairo_set_font_face(cr, face(text.bold));
   cairo_set_font_size(cr, text.size);
   cairo_set_font_options(cr, options_);
+  cairo_text_extents_t extents;
+  cairo_text_extents(cr, utf8.c_str(), &extents);
   double x = text.p.x;
-  if (text.anchor != TextAnchor::Left) {
-    // SVG's text-anchor aligns the advance width, not the ink extents.
-    cairo_text_extents_t extents;
-    cairo_text_extents(cr, utf8.c_str(), &extents);
+  // SVG's text-anchor aligns the advance width, not the ink extents.
+  if (text.anchor != TextAnchor::Left)
     x -= (text.anchor == TextAnchor::Center ? 0.5 : 1.0) * extents.x_advance;
-  }
   cairo_move_to(cr, x, text.p.y);
   SetSourceColor(cr, text.color);
   cairo_show_text(cr, utf8.c_str());
+  const double left = x + extents.x_bearing, top = text.p.y + extents.y_bearing;
+  return Ink{left, top, left + extents.width, top + extents.height};
 }
 
 }  // namespace warpreel

@@ -3,6 +3,8 @@
 // (grey antialiasing, no hinting, unrounded metrics), so labels have the same pixels everywhere.
 #include <cairo.h>
 
+#include <optional>
+
 #include "render/drawlist.h"
 
 namespace warpreel {
@@ -17,9 +19,14 @@ class TextPainter {
   ~TextPainter();
   TextPainter(const TextPainter&) = delete;
   TextPainter& operator=(const TextPainter&) = delete;
-  /// Draws text with its anchor point on the baseline at text.p. Throws UserError if fontconfig
-  /// cannot find kFontFamily (another font would change every label's pixels).
-  void draw(cairo_t* cr, const Text& text);
+  /// The box of the glyphs' outlines, in the context's (pixel) coordinates.
+  struct Ink {
+    double x0, y0, x1, y1;
+  };
+  /// Draws text with its anchor point on the baseline at text.p and returns its ink (none when
+  /// nothing is drawn). Throws UserError if fontconfig cannot find kFontFamily (another font
+  /// would change every label's pixels).
+  std::optional<Ink> draw(cairo_t* cr, const Text& text);
 
  private:
   cairo_font_face_t* face(bool bold);
