@@ -14,6 +14,7 @@
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
 #include "render/raster.h"
+#include "render/raster_color.h"
 #include "render/svg.h"
 #include "render/svg_xml.h"
 
@@ -350,14 +351,14 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
 }
 
 TEST_CASE("the AVX2 and the portable dot blend give the same pixels", "[render]") {
-  // Random translucent dots of many radii and subpixel offsets, rimmed, some across the edges
+  // Random dots of many radii and subpixel offsets, rimmed, some across the edges
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(0, 1);
   DotBatch batch;
   batch.outline = 0.9f;
-  for (int i = 0; i < 3000; ++i)
+  for (int i = 0; i < 3000; ++i)  // half of them opaque, which the AVX2 blend treats apart
     batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
-                          Rgba{u(rng), u(rng), u(rng), 0.2f + 0.8f * u(rng)}});
+                          Rgba{u(rng), u(rng), u(rng), i % 2 ? 1 : 0.2f + 0.8f * u(rng)}});
   Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120), {}}, portable = fast;
   for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
     fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
@@ -367,4 +368,19 @@ TEST_CASE("the AVX2 and the portable dot blend give the same pixels", "[render]"
   BlitDots(batch, portable, sprites, /*portable=*/true);
   CHECK(fast.pixels != std::vector<std::uint8_t>(fast.pixels.size(), 0));
   CHECK(fast.pixels == portable.pixels);
+}
+
+TEST_CASE("RoundNearest rounds as std::lround", "[render]") {
+  // Halves away from zero, the float just below a half, and random floats up to 1e9
+  for (float v : {0.0f, -0.0f, 0.5f, 1.5f, 2.5f, -0.5f, -2.5f, 0.49999997f, -0.49999997f,
+                  8388607.5f, -8388607.5f, 1e9f, -1e9f})
+    CHECK(RoundNearest(v) == std::lround(v));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 1);
+  int differ = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const float v = u(rng) * std::pow(10.0f, float(i % 10));
+    differ += RoundNearest(v) != std::lround(v);
+  }
+  CHECK(differ == 0);
 }

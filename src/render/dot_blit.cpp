@@ -14,12 +14,6 @@
 namespace warpreel {
 namespace {
 
-/// x / 255 rounded to nearest, exact for x <= 255 * 255; 16-bit, so it vectorises to pmullw.
-inline std::uint16_t Div255(std::uint16_t x) {
-  x += 128;
-  return (x + (x >> 8)) >> 8;
-}
-
 constexpr int kChunkBytes = 4 * kDotChunk;
 
 /// A premultiplied colour as the bytes of kDotChunk ARGB32 pixels in memory order (b, g, r, a
@@ -63,8 +57,8 @@ inline void OverPart(std::uint8_t* d, const std::uint8_t* cover, const ChunkColo
 
 /// Blends sprite s with its top-left pixel at (x0, y0), clipped to the image: the fill, then
 /// the rim over it, chunk by chunk while the pixels are in cache. Whole chunks go through
-/// full(d, cover, ring), ring null without a rim; always inlined, so that the AVX2 caller's
-/// full() is inlined too.
+/// full(d, at), at the chunk's offset into the sprite's byte planes; always inlined, so that
+/// the AVX2 caller's full() is inlined too.
 template <class Full>
 [[gnu::always_inline]] inline void ForEachChunk(const DotSprite& s, int x0, int y0,
                                                 const ChunkColor& fill, const ChunkColor& rim,
@@ -76,29 +70,28 @@ template <class Full>
     const std::size_t sprite_row = std::size_t(4) * sy * s.pitch;
     for (int chunk = s.spans[sy].begin; chunk < s.spans[sy].end; ++chunk) {
       const int sx = chunk * kDotChunk, x = x0 + sx;
-      const std::uint8_t* cover = s.fill.data() + sprite_row + 4 * sx;
-      const std::uint8_t* ring = has_ring ? s.ring.data() + sprite_row + 4 * sx : nullptr;
+      const std::size_t at = sprite_row + 4 * sx;
       if (x >= 0 && x + kDotChunk <= image.width) {
-        full(row + 4 * x, cover, ring);
+        full(row + 4 * x, at);
         continue;
       }
       // A chunk across the image's left or right edge: blend only its pixels inside.
       const int begin = std::max(0, -x), end = std::min(kDotChunk, image.width - x);
       if (begin >= end) continue;
       std::uint8_t* d = row + 4 * (x + begin);
-      OverPart(d, cover + 4 * begin, fill, 4 * (end - begin));
-      if (has_ring) OverPart(d, ring + 4 * begin, rim, 4 * (end - begin));
+      OverPart(d, s.fill.data() + at + 4 * begin, fill, 4 * (end - begin));
+      if (has_ring) OverPart(d, s.ring.data() + at + 4 * begin, rim, 4 * (end - begin));
     }
   }
 }
 
 void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
                 Image& image) {
-  ForEachChunk(s, x0, y0, fill, rim, image,
-               [&](std::uint8_t* d, const std::uint8_t* cover, const std::uint8_t* ring) {
-                 OverChunk(d, cover, fill);
-                 if (ring) OverChunk(d, ring, rim);
-               });
+  const bool has_ring = !s.ring.empty();
+  ForEachChunk(s, x0, y0, fill, rim, image, [&](std::uint8_t* d, std::size_t at) {
+    OverChunk(d, s.fill.data() + at, fill);
+    if (has_ring) OverChunk(d, s.ring.data() + at, rim);
+  });
 }
 
 #if defined(__x86_64__)
@@ -122,19 +115,37 @@ WARPREEL_AVX2 inline __m256i Over16(__m256i d, __m256i c, __m256i s, __m256i a) 
                           Div255x16(_mm256_mullo_epi16(d, keep)));
 }
 
+/// Over16 for an opaque source (a = 255, where Div255(c a) is c exactly).
+WARPREEL_AVX2 inline __m256i OverOpaque16(__m256i d, __m256i c, __m256i s) {
+  const __m256i keep = _mm256_sub_epi16(_mm256_set1_epi16(255), c);
+  return _mm256_add_epi16(Div255x16(_mm256_mullo_epi16(c, s)),
+                          Div255x16(_mm256_mullo_epi16(d, keep)));
+}
+
+// The fill blended as Over16, or OverOpaque16 for opaque dots; the rim from the sprite's tables
+// (its share added, what is under it kept by rim_keep / 255): the integers of OverByte, with
+// fewer multiplies
+template <bool kOpaque>
 WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill,
                                   const ChunkColor& rim, Image& image) {
   const __m256i fill_s = Widen(fill.channel), fill_a = Widen(fill.alpha);
-  const __m256i rim_s = Widen(rim.channel), rim_a = Widen(rim.alpha);
-  ForEachChunk(
-      s, x0, y0, fill, rim, image,
-      [&](std::uint8_t* d, const std::uint8_t* cover, const std::uint8_t* ring) WARPREEL_AVX2 {
-        __m256i px = Over16(Widen(d), Widen(cover), fill_s, fill_a);
-        if (ring) px = Over16(px, Widen(ring), rim_s, rim_a);
-        // Values are <= 255: pack the two 128-bit halves' words into 16 bytes
-        const __m256i bytes = _mm256_permute4x64_epi64(_mm256_packus_epi16(px, px), 0x08);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(d), _mm256_castsi256_si128(bytes));
-      });
+  const bool has_ring = !s.ring.empty();
+  ForEachChunk(s, x0, y0, fill, rim, image, [&](std::uint8_t* d, std::size_t at) WARPREEL_AVX2 {
+    __m256i px = kOpaque ? OverOpaque16(Widen(d), Widen(s.fill.data() + at), fill_s)
+                         : Over16(Widen(d), Widen(s.fill.data() + at), fill_s, fill_a);
+    if (has_ring)
+      px = _mm256_add_epi16(Widen(s.rim_add.data() + at),
+                            Div255x16(_mm256_mullo_epi16(px, Widen(s.rim_keep.data() + at))));
+    // Values are <= 255: pack the two 128-bit halves' words into 16 bytes
+    const __m256i bytes = _mm256_permute4x64_epi64(_mm256_packus_epi16(px, px), 0x08);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(d), _mm256_castsi256_si128(bytes));
+  });
+}
+
+void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
+              Image& image) {
+  (fill.alpha[0] == 255 ? BlitSpriteAvx2<true> : BlitSpriteAvx2<false>)(s, x0, y0, fill, rim,
+                                                                        image);
 }
 
 bool HasAvx2() {
@@ -142,8 +153,8 @@ bool HasAvx2() {
   return has;
 }
 #else
-void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill,
-                    const ChunkColor& rim, Image& image) {
+void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
+              Image& image) {
   BlitSprite(s, x0, y0, fill, rim, image);
 }
 bool HasAvx2() {
@@ -153,7 +164,7 @@ bool HasAvx2() {
 
 /// v in 1/kDotSubpixels px, at least one step (a dot never vanishes by rounding).
 int Quantise(float v) {
-  return std::max(1, static_cast<int>(std::lround(v * kDotSubpixels)));
+  return std::max(1, static_cast<int>(RoundNearest(v * kDotSubpixels)));
 }
 
 }  // namespace
@@ -165,6 +176,8 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool por
   const float outline =
       batch.outline > 0 && rim.visible ? std::min(batch.outline, kMaxDotRadius) : 0;
   const int outline_q = outline > 0 ? Quantise(outline) : 0;
+  std::uint32_t rim_argb;
+  std::memcpy(&rim_argb, rim.channel, 4);
   // Dots land all over a frame far larger than the cache, so each one's pixels would be a wait
   // on memory: their rows are fetched a few dots ahead, while earlier dots are blended.
   constexpr std::size_t kAhead = 6;
@@ -196,13 +209,14 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool por
     if (dot.p.x + extent < 0 || dot.p.x - extent > image.width || dot.p.y + extent < 0 ||
         dot.p.y - extent > image.height)
       continue;
-    const long qx = std::lround(dot.p.x * kDotSubpixels);
-    const long qy = std::lround(dot.p.y * kDotSubpixels);
+    const long qx = RoundNearest(dot.p.x * kDotSubpixels);
+    const long qy = RoundNearest(dot.p.y * kDotSubpixels);
     // kDotSubpixels is 16: an arithmetic shift is the floor division, the mask its remainder.
     static_assert(kDotSubpixels == 16);
     const int ix = static_cast<int>(qx >> 4), iy = static_cast<int>(qy >> 4);
-    const DotSprite& s = sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15));
-    (avx2 ? BlitSpriteAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, fill, rim, image);
+    const DotSprite& s =
+        sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15), rim_argb);
+    (avx2 ? BlitAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, fill, rim, image);
     if (track)
       image.damage.mark(ix - s.reach, iy - s.reach, ix - s.reach + s.pitch, iy - s.reach + s.size);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace warpreel {
 namespace {
@@ -83,7 +84,26 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
   return sprite;
 }
 
-const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
+namespace {
+
+void BuildRimTables(DotSprite& sprite, std::uint32_t rim_argb) {
+  std::uint8_t channel[4];  // in memory order, as the ring's bytes are
+  std::memcpy(channel, &rim_argb, 4);
+  const std::uint8_t alpha = static_cast<std::uint8_t>(rim_argb >> 24);
+  sprite.rim_add.resize(sprite.ring.size());
+  sprite.rim_keep.resize(sprite.ring.size());
+  for (std::size_t i = 0; i < sprite.ring.size(); ++i) {
+    const std::uint16_t c = sprite.ring[i];
+    sprite.rim_add[i] = static_cast<std::uint8_t>(Div255(c * channel[i % 4]));
+    sprite.rim_keep[i] = static_cast<std::uint8_t>(255 - Div255(c * alpha));
+  }
+  sprite.rim_argb = rim_argb;
+}
+
+}  // namespace
+
+const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy,
+                                 std::uint32_t rim_argb) {
   if (bytes_ > budget_) {
     shapes_.clear();
     last_key_ = ~std::uint64_t(0);
@@ -103,6 +123,10 @@ const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
   if (sprite.size == 0) {
     sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
     bytes_ += sprite.fill.size() + sprite.ring.size() + sprite.spans.size() * sizeof(SpriteSpan);
+  }
+  if (!sprite.ring.empty() && (sprite.rim_add.empty() || sprite.rim_argb != rim_argb)) {
+    if (sprite.rim_add.empty()) bytes_ += 2 * sprite.ring.size();
+    BuildRimTables(sprite, rim_argb);
   }
   return sprite;
 }

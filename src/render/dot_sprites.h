@@ -19,6 +19,12 @@ inline constexpr float kMaxDotRadius = 64;
 /// loop has a fixed trip count and compiles to vector code at -O2.
 inline constexpr int kDotChunk = 4;
 
+/// x / 255 rounded to nearest, exact for x <= 255 * 255; 16-bit, so it vectorises to pmullw.
+inline std::uint16_t Div255(std::uint16_t x) {
+  x += 128;
+  return (x + (x >> 8)) >> 8;
+}
+
 /// Chunks [begin, end) of a sprite row whose coverage is not zero.
 struct SpriteSpan {
   int begin = 0, end = 0;
@@ -35,6 +41,12 @@ struct DotSprite {
   std::vector<std::uint8_t>
       ring;                       ///< the rim, an annulus centred on the disc's edge; empty if none
   std::vector<SpriteSpan> spans;  ///< per row, the chunks where fill or ring is not zero
+  /// The rim's blend with one colour, per byte as ring is stored: what the rim adds,
+  /// Div255(ring x channel), and the share of what lies under it that stays, 255 -
+  /// Div255(ring x alpha). All dots of a batch share the rim's colour, so the blitter looks
+  /// these up instead of multiplying. For rim_argb (premultiplied ARGB32); empty without a rim.
+  std::vector<std::uint8_t> rim_add, rim_keep;
+  std::uint32_t rim_argb = 0;
 };
 
 /// Builds the sprite of a disc of radius radius_q and a rim of width outline_q (both in
@@ -49,9 +61,9 @@ class DotSprites {
   /// for dots sized by weight, build many shapes). Sprites are pure functions of their key, so
   /// starting over never changes a pixel, only the time to draw.
   explicit DotSprites(std::size_t budget_bytes = std::size_t(64) << 20) : budget_(budget_bytes) {}
-  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use. The
-  /// reference stays valid until the next call.
-  const DotSprite& get(int radius_q, int outline_q, int sx, int sy);
+  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use, with its
+  /// rim tables for rim_argb. The reference stays valid until the next call.
+  const DotSprite& get(int radius_q, int outline_q, int sx, int sy, std::uint32_t rim_argb = 0);
   /// Bytes held by built sprites.
   std::size_t bytes() const { return bytes_; }
 
