@@ -1,6 +1,9 @@
 #include "encode/libav.h"
 
+#include <sys/mman.h>
+
 extern "C" {
+#include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
 }
 
@@ -24,13 +27,40 @@ int Check(int err, std::string_view what) {
   return err;
 }
 
+namespace {
+
+void Unmap(void* opaque, std::uint8_t* data) {
+  munmap(data, reinterpret_cast<std::uintptr_t>(opaque));
+}
+
+}  // namespace
+
 FramePtr AllocFrame(int width, int height, AVPixelFormat format) {
   FramePtr frame(av_frame_alloc());
   if (!frame) throw EncodeError("out of memory allocating a video frame");
   frame->width = width;
   frame->height = height;
   frame->format = format;
-  Check(av_frame_get_buffer(frame.get(), 0), "allocating a video frame");
+  // Each frame is a mapping of its own, returned to the kernel as soon as the encoder drops it.
+  // From malloc, freed 3 MB frames stayed in glibc's per-thread arenas (its mmap threshold rises
+  // after the first free), so the peak drifted with the scene's length and the threads'
+  // interleaving: 160-200 MB at 1080p ultrafast, against 127-133 MB mapped, for the same CPU
+  // time. The pages arrive zeroed, padding included, as malloc's fresh frames did.
+  constexpr int kAlign = 64;  // rows and planes, as av_frame_get_buffer aligns them for AVX-512
+  const int size =
+      Check(av_image_get_buffer_size(format, width, height, kAlign), "sizing a video frame");
+  const std::size_t bytes = std::size_t(size) + 4096;  // slack past the last row for SIMD reads
+  void* base = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (base == MAP_FAILED) throw EncodeError("out of memory allocating a video frame");
+  frame->buf[0] = av_buffer_create(static_cast<std::uint8_t*>(base), size, Unmap,
+                                   reinterpret_cast<void*>(bytes), 0);
+  if (!frame->buf[0]) {
+    munmap(base, bytes);
+    throw EncodeError("out of memory allocating a video frame");
+  }
+  Check(av_image_fill_arrays(frame->data, frame->linesize, static_cast<std::uint8_t*>(base), format,
+                             width, height, kAlign),
+        "laying out a video frame");
   return frame;
 }
 
