@@ -158,9 +158,17 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   double orbit = OrbitTime(p, t);
   Camera camera = Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
 
-  // Guides under the points
-  if (state.a != state.b) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
-  DrawDomainOutline(b, pb, camera, state.a == state.b ? 1.0f : static_cast<float>(state.s), px, list);
+  // Guides under the points, cross-faded during a move; a domain that stays where it is (a disk
+  // to a disk) stays drawn, rather than dimming mid-move as two translucent copies would
+  bool same_guides = state.a == state.b;
+  if (!same_guides) {
+    DrawList guides_a, guides_b;
+    DrawDomainOutline(a, pa, camera, 1, px, guides_a);
+    DrawDomainOutline(b, pb, camera, 1, px, guides_b);
+    same_guides = guides_a.items == guides_b.items;
+  }
+  if (!same_guides) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
+  DrawDomainOutline(b, pb, camera, same_guides ? 1.0f : static_cast<float>(state.s), px, list);
   if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
     DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list);
 

@@ -21,6 +21,7 @@ struct Dot {
   Vec2f p;  ///< centre, px
   float radius = 2;
   Rgba color;
+  friend bool operator==(const Dot&, const Dot&) = default;
 };
 
 /// Dots drawn in list order (the composer sorts them back to front).
@@ -28,6 +29,7 @@ struct DotBatch {
   std::vector<Dot> dots;
   float outline = 0;          ///< width of a dark rim around each dot, px (0 for none)
   Rgba outline_color{0, 0, 0, 0.6f};
+  friend bool operator==(const DotBatch&, const DotBatch&) = default;
 };
 
 struct Polyline {
@@ -36,12 +38,14 @@ struct Polyline {
   float width = 1;
   bool closed = false;
   float dash = 0;  ///< dash length in px, 0 for a solid line
+  friend bool operator==(const Polyline&, const Polyline&) = default;
 };
 
 /// An axis-aligned filled rectangle (chart bars, panel backgrounds, histogram cells).
 struct Rect {
   Vec2f p0, p1;
   Rgba fill;
+  friend bool operator==(const Rect&, const Rect&) = default;
 };
 
 enum class TextAnchor { Left, Center, Right };
@@ -54,6 +58,7 @@ struct Text {
   Rgba color{1, 1, 1, 1};
   TextAnchor anchor = TextAnchor::Left;
   bool bold = false;
+  friend bool operator==(const Text&, const Text&) = default;
 };
 
 using DrawItem = std::variant<DotBatch, Polyline, Rect, Text>;
