@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "anim/timeline.h"
+#include "render/compose.h"
 #include "scene/load.h"
 
 using namespace warpreel;
@@ -75,4 +76,43 @@ TEST_CASE("keyframed values hold before the first key and after the last", "[ani
   CHECK(TrackValue(track, 1) == Approx(0.425));
   CHECK(TrackValue(track, 2) == Approx(0.8));
   CHECK(TrackValue(track, 9) == 0.05);
+}
+
+TEST_CASE("a move keeps an unchanged domain's outline whole and cross-fades a changed one",
+          "[anim][render]") {
+  Scene scene = ParseScene(R"(
+[points]
+count = 64
+[[stage]]
+warp = "square"
+hold = 1
+[[stage]]
+warp = "uniform_disk_concentric"
+transition = 2
+hold = 1
+[[stage]]
+warp = "uniform_disk_polar"
+transition = 2
+hold = 1
+)",
+                           "t.toml", "t");
+  StageCache cache(scene);
+  Composer composer(cache, 640, 360);
+  const auto lines = [&](double t) {
+    std::vector<Polyline> found;
+    for (const DrawItem& item : composer.frame(t).items)
+      if (const auto* line = std::get_if<Polyline>(&item)) found.push_back(*line);
+    return found;
+  };
+  const std::vector<Polyline> held = lines(3.5);  // the concentric disk's hold: one circle
+  REQUIRE(held.size() == 1);
+  // Square to disk, halfway: both outlines, each faded
+  const std::vector<Polyline> changing = lines(2.0);
+  REQUIRE(changing.size() == 2);
+  CHECK(changing[0].color.a < held[0].color.a);
+  CHECK(changing[1].color.a < held[0].color.a);
+  // Disk to disk, halfway: the one circle, as strong as in the hold
+  const std::vector<Polyline> same = lines(5.0);
+  REQUIRE(same.size() == 1);
+  CHECK(same[0] == held[0]);
 }
