@@ -34,14 +34,15 @@ class YuvConverter final : public FrameConverter {
 
   PreparedFrame convert(const FrameView& frame) override {
     CheckFrame(frame, width_, height_);
-    // A fresh frame each time: reusing frames from an AVBufferPool made x264's output differ
-    // (the test of identical bytes caught it). Tried on 2026-12-16: the inputs were the same bytes
-    // (hashed whole buffers), with every byte outside the pixels zeroed and 4 KB guards around
-    // the planes, and the second of two encodes in one process still differed, depending on the
-    // working directory, that is on the heap's layout. Cause not found.
-    av::FramePtr out = av::AllocFrame(width_, height_, format_);
+    // Every byte of every row is written below, so the buffer may be a reused one (av::AllocFrame).
+    // An AVBufferPool of malloc'd frames, tried before, made x264's output differ in the second
+    // of two encodes in one process, depending on the working directory (the heap's layout),
+    // with the same input bytes and zeroed padding; cause not found. These are page-aligned
+    // mappings, zero outside the rows for good, and the tests of identical bytes hold.
+    av::FramePtr out = av::AllocFrame(width_, height_, format_, /*reuse=*/true);
     YuvPlanes planes;
-    for (int k = 0; k < 3; ++k) planes.data[k] = out->data[k], planes.linesize[k] = out->linesize[k];
+    for (int k = 0; k < 3; ++k)
+      planes.data[k] = out->data[k], planes.linesize[k] = out->linesize[k];
     if (format_ == AV_PIX_FMT_YUV420P)
       ArgbToYuv420(frame.data, frame.stride, width_, height_, planes, scratch_, YuvPath::Fastest,
                    frame.damage);

@@ -2,6 +2,10 @@
 
 #include <sys/mman.h>
 
+#include <mutex>
+#include <utility>
+#include <vector>
+
 extern "C" {
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
@@ -29,37 +33,85 @@ int Check(int err, std::string_view what) {
 
 namespace {
 
-void Unmap(void* opaque, std::uint8_t* data) {
-  munmap(data, reinterpret_cast<std::uintptr_t>(opaque));
+/// Frame buffers, each a mapping of its own, and the ones the encoder has dropped kept for reuse
+/// (up to kKeep per size). Our converters rewrite every byte of a frame's rows and nothing writes
+/// past them, so a reused buffer holds exactly the bytes of a fresh, zeroed mapping: the padding
+/// and the slack stay zero forever.
+class FrameBuffers {
+ public:
+  static FrameBuffers& Instance() {
+    static FrameBuffers* buffers = new FrameBuffers;  // never destroyed: frames may outlive main
+    return *buffers;
+  }
+
+  std::uint8_t* take(std::size_t bytes, bool reuse) {
+    if (reuse) {
+      std::lock_guard lock(mutex_);
+      for (auto it = kept_.begin(); it != kept_.end(); ++it)
+        if (it->second == bytes) {
+          std::uint8_t* data = it->first;
+          kept_.erase(it);
+          return data;
+        }
+    }
+    void* data = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (data == MAP_FAILED) throw EncodeError("out of memory allocating a video frame");
+    return static_cast<std::uint8_t*>(data);
+  }
+
+  void give(std::uint8_t* data, std::size_t bytes, bool reuse) {
+    if (reuse) {
+      std::lock_guard lock(mutex_);
+      if (kept_.size() < kKeep) {
+        kept_.emplace_back(data, bytes);
+        return;
+      }
+    }
+    munmap(data, bytes);
+  }
+
+ private:
+  // Enough for the frames a render has in flight at once, so that none waits on a fresh mapping
+  static constexpr std::size_t kKeep = 12;
+  std::mutex mutex_;
+  std::vector<std::pair<std::uint8_t*, std::size_t>> kept_;
+};
+
+struct Mapping {
+  std::size_t bytes;
+  bool reuse;
+};
+
+void Release(void* opaque, std::uint8_t* data) {
+  const auto* mapping = static_cast<Mapping*>(opaque);
+  FrameBuffers::Instance().give(data, mapping->bytes, mapping->reuse);
+  delete mapping;
 }
 
 }  // namespace
 
-FramePtr AllocFrame(int width, int height, AVPixelFormat format) {
+FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse) {
   FramePtr frame(av_frame_alloc());
   if (!frame) throw EncodeError("out of memory allocating a video frame");
   frame->width = width;
   frame->height = height;
   frame->format = format;
-  // Each frame is a mapping of its own, returned to the kernel as soon as the encoder drops it.
-  // From malloc, freed 3 MB frames stayed in glibc's per-thread arenas (its mmap threshold rises
-  // after the first free), so the peak drifted with the scene's length and the threads'
-  // interleaving: 160-200 MB at 1080p ultrafast, against 127-133 MB mapped, for the same CPU
-  // time. The pages arrive zeroed, padding included, as malloc's fresh frames did.
+  // Mapped rather than from malloc: freed 3 MB frames stayed in glibc's per-thread arenas (its
+  // mmap threshold rises after the first free), so the peak drifted with the scene's length and
+  // the threads' interleaving, 160-200 MB at 1080p ultrafast; a fresh mapping per frame held it
+  // at 133 MB but cost ~1 ms of page faults a frame, which reuse avoids.
   constexpr int kAlign = 64;  // rows and planes, as av_frame_get_buffer aligns them for AVX-512
   const int size =
       Check(av_image_get_buffer_size(format, width, height, kAlign), "sizing a video frame");
   const std::size_t bytes = std::size_t(size) + 4096;  // slack past the last row for SIMD reads
-  void* base = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (base == MAP_FAILED) throw EncodeError("out of memory allocating a video frame");
-  frame->buf[0] = av_buffer_create(static_cast<std::uint8_t*>(base), size, Unmap,
-                                   reinterpret_cast<void*>(bytes), 0);
+  std::uint8_t* data = FrameBuffers::Instance().take(bytes, reuse);
+  auto* mapping = new Mapping{bytes, reuse};
+  frame->buf[0] = av_buffer_create(data, size, Release, mapping, 0);
   if (!frame->buf[0]) {
-    munmap(base, bytes);
+    Release(mapping, data);
     throw EncodeError("out of memory allocating a video frame");
   }
-  Check(av_image_fill_arrays(frame->data, frame->linesize, static_cast<std::uint8_t*>(base), format,
-                             width, height, kAlign),
+  Check(av_image_fill_arrays(frame->data, frame->linesize, data, format, width, height, kAlign),
         "laying out a video frame");
   return frame;
 }

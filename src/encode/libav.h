@@ -54,8 +54,10 @@ std::string ErrorString(int err);
 /// Returns err when it is not negative; otherwise throws EncodeError("<what>: <libav message>").
 int Check(int err, std::string_view what);
 
-/// A frame with its own buffers of the given size and format.
-FramePtr AllocFrame(int width, int height, AVPixelFormat format);
+/// A frame with its own buffer of the given size and format, zeroed where nothing has written.
+/// reuse: the buffer may be one an earlier frame of this size dropped, for a caller that
+/// rewrites every byte of every row (and nothing past them) each time.
+FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse = false);
 
 /// A packet, or throws.
 PacketPtr AllocPacket();
