@@ -154,11 +154,16 @@ TEST_CASE("MP4 is browser H.264: yuv420p, bt709, exact frame count and duration"
 
 TEST_CASE("the same frames give the same bytes", "[encode]") {
   TempDir dir("bitexact");
-  const auto frames = MovingGradient(64, 48, 12);
+  // 128 px wide: below that x264 (0.164) reads memory it never wrote, and its bytes follow the
+  // heap's contents (ffmpeg alone, one thread, 64x48 or 112x80: a different file for each
+  // glibc.malloc.perturb byte; from 128 px wide, one file), here the second encode's
+  const auto frames = MovingGradient(128, 64, 12);
   for (VideoFormat format : {VideoFormat::Mp4, VideoFormat::Webm, VideoFormat::Gif}) {
     const std::string ext(VideoFormatName(format));
-    Encode(dir / ("a." + ext), format, Small(), frames);
-    Encode(dir / ("b." + ext), format, Small(), frames);
+    EncodeSettings settings = Small();
+    settings.width = 128, settings.height = 64;
+    Encode(dir / ("a." + ext), format, settings, frames);
+    Encode(dir / ("b." + ext), format, settings, frames);
     const std::string a = ReadBytes(dir / ("a." + ext)), b = ReadBytes(dir / ("b." + ext));
     INFO(ext);
     CHECK(a.size() > 100);
