@@ -4,6 +4,7 @@
 // reach past their nominal boxes (miters, rims, glyph edges, the frame's edges).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -78,23 +79,26 @@ DrawList RandomList(std::mt19937& rng, int width, int height, Rgba background) {
   const auto point = [&] { return Vec2f(u(rng) * (width + 40) - 20, u(rng) * (height + 40) - 20); };
   DrawList list;
   list.width = width, list.height = height, list.background = background;
+  list.items.reserve(16);
   DotBatch dots;
   dots.outline = 0.8f;
   for (int i = 0; i < 60; ++i)
     dots.dots.push_back({point(), 0.5f + 8 * u(rng), {u(rng), 1, u(rng), 1}});
   list.items.push_back(dots);
   for (int i = 0; i < 4; ++i) {
-    Polyline line;
     const Vec2f a = point();
     // a spike: two long segments meeting at a sharp angle, where the miter reaches farthest
-    line.points = {a, a + Vec2f(60 * u(rng), 8 * u(rng)), a + Vec2f(120 * u(rng), 2 * u(rng))};
-    line.width = 1 + 7 * u(rng);
-    line.color = {1, 1, 1, 1};
-    line.closed = i % 2;
-    line.dash = i == 3 ? 5 : 0;
-    list.items.push_back(line);
+    std::vector<Vec2f> spike = {a, a + Vec2f(60 * u(rng), 8 * u(rng)),
+                                a + Vec2f(120 * u(rng), 2 * u(rng))};
+    const float width = 1 + 7 * u(rng);
+    // still ones through a coverage mask, the others stroked by Cairo
+    list.items.emplace_back(
+        Polyline{std::move(spike), {1, 1, 1, 1}, width, i % 2 == 1, i == 3 ? 5.0f : 0.0f, i < 2});
   }
-  for (int i = 0; i < 3; ++i) list.items.push_back(Rect{point(), point(), {1, 0.5f, 0, 0.7f}});
+  for (int i = 0; i < 3; ++i) {
+    const Rect rect{point(), point(), {1, 0.5f, 0, 0.7f}};
+    list.items.emplace_back(std::in_place_type<Rect>, rect);
+  }
   const TextAnchor anchors[] = {TextAnchor::Left, TextAnchor::Center, TextAnchor::Right};
   for (int i = 0; i < 3; ++i) {
     Text text;
@@ -176,6 +180,17 @@ TEST_CASE("items drawn over earlier frames leave the pixels of a fresh drawing",
   for (int i = 0; i < 3; ++i) lists.push_back(RandomList(rng, 250, 142, {0.9f, 0.9f, 0.85f, 1}));
   lists.push_back(RandomList(rng, 250, 142, {0.9f, 0.9f, 0.85f, 1}));
   lists.back().items.clear();  // nothing drawn: everything cleared
+  // A still outline that stays while its colour fades, as a cached coverage mask draws it
+  std::vector<Vec2f> circle;
+  for (int i = 0; i < 64; ++i)
+    circle.push_back({float(125 + 50 * std::cos(i / 64.0 * 6.2831853)),
+                      float(71 + 50 * std::sin(i / 64.0 * 6.2831853))});
+  for (int i = 0; i < 5; ++i) {
+    lists.push_back(RandomList(rng, 250, 142, {0.07f, 0.08f, 0.10f, 1}));
+    const Rgba fading{0.6f, 0.65f, 0.7f, 0.2f * (i + 1)};
+    lists.back().items.insert(lists.back().items.begin(),
+                              DrawItem(Polyline{circle, fading, 1.6f, true, 0, true}));
+  }
   CheckSequence(lists);
 }
 

@@ -15,6 +15,7 @@
 #include "render/dot_sprites.h"
 #include "render/raster.h"
 #include "render/raster_color.h"
+#include "render/raster_text.h"
 #include "render/svg.h"
 #include "render/svg_xml.h"
 
@@ -383,4 +384,53 @@ TEST_CASE("RoundNearest rounds as std::lround", "[render]") {
     differ += RoundNearest(v) != std::lround(v);
   }
   CHECK(differ == 0);
+}
+
+TEST_CASE("lines drawn through coverage masks match Cairo's own stroke", "[render]") {
+  // A circle outline, a dashed zigzag with sharp miters, a line leaving the frame, and a long
+  // diagonal whose box is too large for a mask (Cairo draws it directly)
+  std::vector<Polyline> lines;
+  Polyline circle;
+  for (int i = 0; i < 128; ++i)
+    circle.points.push_back({float(160 + 90 * std::cos(2 * kPi * i / 128)),
+                             float(100 + 90 * std::sin(2 * kPi * i / 128))});
+  circle.closed = true;
+  circle.width = 1.6f;
+  circle.color = {0.58f, 0.62f, 0.7f, 0.55f};
+  lines.push_back(circle);
+  Polyline zigzag{{{20, 20}, {60, 24}, {30, 40}, {90, 44}}, {1, 0.8f, 0.2f, 1}, 3.5f, false, 5};
+  lines.push_back(zigzag);
+  lines.push_back(Polyline{{{300, 10}, {340, 190}}, {0.2f, 0.9f, 1, 0.8f}, 2});
+  lines.push_back(Polyline{{{0, 0}, {1919, 1079}}, {1, 1, 1, 0.5f}, 1.2f});
+  for (Polyline line : lines) {
+    line.still = true;
+    DrawList list;
+    list.width = 1920;
+    list.height = 1080;
+    list.items.push_back(line);
+    Rasterizer raster;
+    const Image& ours = raster.draw(list);
+    // Cairo straight onto a surface cleared to the same background
+    Image theirs = ours;
+    for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
+      std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
+    cairo_surface_t* surface = cairo_image_surface_create_for_data(
+        theirs.pixels.data(), CAIRO_FORMAT_ARGB32, theirs.width, theirs.height, theirs.stride);
+    cairo_t* cr = cairo_create(surface);
+    TracePolyline(cr, line);
+    SetSourceColor(cr, line.color);
+    cairo_stroke(cr);
+    cairo_destroy(cr);
+    cairo_surface_destroy(surface);
+    int worst = 0, inked = 0;
+    for (std::size_t i = 0; i < ours.pixels.size(); i += 4) {
+      std::uint32_t p;
+      std::memcpy(&p, &ours.pixels[i], 4);
+      inked += p != ours.damage.background;
+      for (int k = 0; k < 4; ++k)
+        worst = std::max(worst, std::abs(int(ours.pixels[i + k]) - int(theirs.pixels[i + k])));
+    }
+    CHECK(inked > 50);
+    CHECK(worst <= 1);
+  }
 }

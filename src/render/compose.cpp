@@ -15,10 +15,14 @@ namespace {
 constexpr double kOrbitStep = 1.0 / 240;  // fine enough that the orbit is smooth at any fps
 constexpr Rgba kText{0.93f, 0.94f, 0.96f, 1.0f};
 
-double Lerp(double a, double b, double s) { return a + (b - a) * s; }
+double Lerp(double a, double b, double s) {
+  return a + (b - a) * s;
+}
 
 // The parameters stage k shows at local time t; stage a of a move shows its final values.
-WarpParams StageParams(const Stage& stage, double t) { return stage.tracks.empty() ? stage.params : ParamsAt(stage, t); }
+WarpParams StageParams(const Stage& stage, double t) {
+  return stage.tracks.empty() ? stage.params : ParamsAt(stage, t);
+}
 
 struct Estimate {
   double mean = 0, variance = 0;
@@ -43,7 +47,8 @@ Estimate EstimateOf(const Stage& stage, const WarpParams& params, const std::vec
 }
 
 // Radius factors sqrt(weight / mean weight), so dot areas are proportional to f/pdf.
-std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x) {
+std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params,
+                               const std::vector<Vec3>& x) {
   std::vector<float> radii;
   if (!stage.integrand) return radii;
   std::vector<double> weight(x.size());
@@ -54,7 +59,8 @@ std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params, con
     sum += weight[i];
   }
   double mean = sum > 0 ? sum / static_cast<double>(x.size()) : 1.0;
-  for (double w : weight) radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
+  for (double w : weight)
+    radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
   return radii;
 }
 
@@ -76,7 +82,8 @@ Composer::Composer(const StageCache& cache, int width, int height)
   // conversion with a cube, a pow and a sincos each)
   const PointSet& points = cache.points();
   colors_.reserve(points.size());
-  for (int i = 0; i < points.size(); ++i) colors_.push_back(ColorOfUniforms(points.point(i)[0], points.point(i)[1]));
+  for (int i = 0; i < points.size(); ++i)
+    colors_.push_back(ColorOfUniforms(points.point(i)[0], points.point(i)[1]));
   charts_ = PrepareCharts(scene);
   for (const Panel& panel : scene.panels) {
     PanelView view{Timeline(panel), {0.0}};
@@ -89,7 +96,8 @@ Composer::Composer(const StageCache& cache, int width, int height)
     double spent = 0;
     for (int i = 1; i <= steps; ++i) {
       TimelineState st = view.timeline.at((i - 0.5) * kOrbitStep);
-      double w = Lerp(IsSpatial(panel.stages[st.a].warp->domain()), IsSpatial(panel.stages[st.b].warp->domain()), st.s);
+      double w = Lerp(IsSpatial(panel.stages[st.a].warp->domain()),
+                      IsSpatial(panel.stages[st.b].warp->domain()), st.s);
       spent += w * kOrbitStep;
       view.orbit_time.push_back(spent);
     }
@@ -121,7 +129,8 @@ Composer::Layout Composer::PanelLayout(int p) const {
   return layout;
 }
 
-Camera Composer::StageCamera(const Stage& stage, const View& view, const Layout& layout, double orbit_t) const {
+Camera Composer::StageCamera(const Stage& stage, const View& view, const Layout& layout,
+                             double orbit_t) const {
   Camera camera;
   camera.centre = layout.centre;
   camera.pixels_per_unit = view.scale * std::min(layout.width * 0.92, layout.height) / 2.5;
@@ -143,20 +152,24 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   if (panel.chart) {
     Layout layout = PanelLayout(p);
     if (!panel.title.empty())
-      list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px, kText, TextAnchor::Center, true});
+      list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px,
+                                   kText, TextAnchor::Center, true});
     double margin = 0.08 * layout.width;
-    DrawChart(*panel.chart, charts_[p], t, layout.centre.x - layout.width / 2 + margin, layout.centre.y - layout.height / 2,
-              layout.centre.x + layout.width / 2 - margin, height_ - 0.02 * height_, px, list);
+    DrawChart(*panel.chart, charts_[p], t, layout.centre.x - layout.width / 2 + margin,
+              layout.centre.y - layout.height / 2, layout.centre.x + layout.width / 2 - margin,
+              height_ - 0.02 * height_, px, list);
     return;
   }
   const Stage& a = panel.stages[state.a];
   const Stage& b = panel.stages[state.b];
-  WarpParams pa = StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel.stages, state.a));
+  WarpParams pa =
+      StageParams(a, state.a == state.b ? state.local_t : StageSpan(panel.stages, state.a));
   WarpParams pb = StageParams(b, state.local_t);
   const View& view = panel.view ? *panel.view : scene.view;
   Layout layout = PanelLayout(p);
   double orbit = OrbitTime(p, t);
-  Camera camera = Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
+  Camera camera =
+      Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
 
   // Guides under the points, cross-faded during a move; a domain that stays where it is (a disk
   // to a disk) stays drawn, rather than dimming mid-move as two translucent copies would
@@ -167,15 +180,21 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
     DrawDomainOutline(b, pb, camera, 1, px, guides_b);
     same_guides = guides_a.items == guides_b.items;
   }
+  const std::size_t guides_from = list.items.size();
   if (!same_guides) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
   DrawDomainOutline(b, pb, camera, same_guides ? 1.0f : static_cast<float>(state.s), px, list);
+  // Planar domains are seen from a camera that does not move: their outlines hold still
+  if (!IsSpatial(a.warp->domain()) && !IsSpatial(b.warp->domain()))
+    for (std::size_t i = guides_from; i < list.items.size(); ++i)
+      if (auto* line = std::get_if<Polyline>(&list.items[i])) line->still = true;
   if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
     DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list);
 
   // Points: samples of both stages (keyframed ones sampled now), morphed, projected, sorted
   const PointSet& points = cache_->points();
   std::vector<Vec3> live_a, live_b;
-  auto samples = [&](int k, const Stage& stage, const WarpParams& params, std::vector<Vec3>& live) -> const std::vector<Vec3>& {
+  auto samples = [&](int k, const Stage& stage, const WarpParams& params,
+                     std::vector<Vec3>& live) -> const std::vector<Vec3>& {
     if (stage.tracks.empty()) return cache_->samples(p, k);
     live = SampleStage(stage, params, points);
     return live;
@@ -189,7 +208,9 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   std::vector<std::pair<double, int>> order(n);
   for (int i = 0; i < n; ++i) {
     Vec3 wa = EmbedInWorld(a, pa, xa[i]);
-    world[i] = state.a == state.b ? wa : Morph(a.warp->domain(), wa, b.warp->domain(), EmbedInWorld(b, pb, xb[i]), state.s);
+    world[i] = state.a == state.b ? wa
+                                  : Morph(a.warp->domain(), wa, b.warp->domain(),
+                                          EmbedInWorld(b, pb, xb[i]), state.s);
     const double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     order[i] = {std::isnan(depth) ? -std::numeric_limits<double>::infinity() : depth, i};
@@ -197,10 +218,12 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   // Planar stages seen from above have one depth: the id order is already sorted
   if (!std::is_sorted(order.begin(), order.end())) std::sort(order.begin(), order.end());
 
-  double base = view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
+  double base =
+      view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
   // With an integrand, a dot's area is its Monte Carlo weight f/pdf relative to the mean
-  std::vector<float> size_a = WeightRadii(a, pa, xa), size_b = state.a == state.b ? size_a : WeightRadii(b, pb, xb);
+  std::vector<float> size_a = WeightRadii(a, pa, xa),
+                     size_b = state.a == state.b ? size_a : WeightRadii(b, pb, xb);
   const Highlight& hl = scene.highlight;
   DotBatch dots, emphasised;
   dots.outline = std::max(0.7f, 0.2f * radius);
@@ -209,8 +232,10 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   dots.dots.reserve(n);
   for (const auto& entry : order) {
     const int i = entry.second;
-    if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z)) continue;
-    float scale = static_cast<float>(Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
+    if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z))
+      continue;
+    float scale = static_cast<float>(
+        Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
     Dot dot{Vec2f(frame.Project(world[i])), radius * scale, colors_[i]};
     if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
       dot.radius *= hl.radius_scale;
@@ -225,26 +250,31 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
 
   // Labels: the panel title above, the stage label below, cross-faded during a move
   if (!panel.title.empty() && scene.panels.size() > 1)
-    list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px, kText, TextAnchor::Center, true});
+    list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px,
+                                 kText, TextAnchor::Center, true});
   float label_size = (scene.panels.size() > 2 ? 24.0f : 32.0f) * px;
   auto label = [&](const Stage& stage, float alpha) {
     Rgba c = kText;
     c.a = alpha;
     if (alpha > 0.004f)
-      list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y), stage.label, label_size, c, TextAnchor::Center, false});
+      list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y), stage.label, label_size,
+                                   c, TextAnchor::Center, false});
   };
   // One label at a time: the old fades out over the first half of the move, the new fades in
-  auto estimate = [&](const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x, float alpha) {
+  auto estimate = [&](const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x,
+                      float alpha) {
     if (!stage.integrand || alpha <= 0.004f) return;
     Estimate e = EstimateOf(stage, params, x);
     Rgba c{0.80f, 0.84f, 0.90f, alpha};
-    list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
-                                 fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(), e.mean,
-                                             stage.integrand->integral, e.variance),
-                                 label_size * 0.72f, c, TextAnchor::Center, false});
+    list.items.emplace_back(
+        Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
+             fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(),
+                         e.mean, stage.integrand->integral, e.variance),
+             label_size * 0.72f, c, TextAnchor::Center, false});
   };
   float alpha_a = static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0));
-  float alpha_b = state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0));
+  float alpha_b =
+      state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0));
   if (state.a != state.b) {
     label(a, alpha_a);
     estimate(a, pa, xa, alpha_a);
@@ -259,10 +289,12 @@ DrawList Composer::frame(double t) const {
   list.height = height_;
   const Scene& scene = cache_->scene();
   for (std::size_t p = 0; p < scene.panels.size(); ++p)
-    DrawPanel(static_cast<int>(p), scene.panels[p].chart ? TimelineState{} : panels_[p].timeline.at(t), t, list);
+    DrawPanel(static_cast<int>(p),
+              scene.panels[p].chart ? TimelineState{} : panels_[p].timeline.at(t), t, list);
   if (!scene.title.empty()) {
     float px = static_cast<float>(height_) / 1080.0f;
-    list.items.emplace_back(Text{Vec2f(width_ / 2.0f, 0.065f * height_), scene.title, 36 * px, kText, TextAnchor::Center, true});
+    list.items.emplace_back(Text{Vec2f(width_ / 2.0f, 0.065f * height_), scene.title, 36 * px,
+                                 kText, TextAnchor::Center, true});
   }
   return list;
 }
@@ -270,8 +302,9 @@ DrawList Composer::frame(double t) const {
 DrawList Composer::still(int panel, int stage) const {
   const Timeline& timeline = panels_[panel].timeline;
   // The last instant of the stage's hold
-  double end = stage + 1 < static_cast<int>(cache_->scene().panels[panel].stages.size()) ? timeline.start(stage + 1) - 1e-9
-                                                                                            : timeline.duration();
+  double end = stage + 1 < static_cast<int>(cache_->scene().panels[panel].stages.size())
+                   ? timeline.start(stage + 1) - 1e-9
+                   : timeline.duration();
   DrawList list;
   list.width = width_;
   list.height = height_;

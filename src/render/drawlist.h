@@ -27,7 +27,7 @@ struct Dot {
 /// Dots drawn in list order (the composer sorts them back to front).
 struct DotBatch {
   std::vector<Dot> dots;
-  float outline = 0;          ///< width of a dark rim around each dot, px (0 for none)
+  float outline = 0;  ///< width of a dark rim around each dot, px (0 for none)
   Rgba outline_color{0, 0, 0, 0.6f};
   friend bool operator==(const DotBatch&, const DotBatch&) = default;
 };
@@ -38,6 +38,9 @@ struct Polyline {
   float width = 1;
   bool closed = false;
   float dash = 0;  ///< dash length in px, 0 for a solid line
+  /// A hint that the same line (colour aside) is drawn in the next frames too, as a planar
+  /// domain's outline is: the raster keeps its coverage and only blends it in again.
+  bool still = false;
   friend bool operator==(const Polyline&, const Polyline&) = default;
 };
 

@@ -18,6 +18,7 @@
 #include "render/dot_sprites.h"
 #include "render/png_memory.h"
 #include "render/raster_text.h"
+#include "render/stroke_masks.h"
 
 namespace warpreel {
 namespace {
@@ -64,14 +65,7 @@ void DrawPolyline(cairo_t* cr, const Polyline& line, Damage& damage) {
   if (line.points.size() < 2 || !(line.width > 0)) return;
   for (Vec2f p : line.points)
     if (!Finite(p)) return;  // the SVG writer skips the same lines
-  cairo_new_path(cr);
-  cairo_move_to(cr, line.points[0].x, line.points[0].y);
-  for (std::size_t i = 1; i < line.points.size(); ++i)
-    cairo_line_to(cr, line.points[i].x, line.points[i].y);
-  if (line.closed) cairo_close_path(cr);
-  cairo_set_line_width(cr, line.width);
-  const double dash = line.dash;
-  cairo_set_dash(cr, &dash, line.dash > 0 ? 1 : 0, 0);
+  TracePolyline(cr, line);
   SetSourceColor(cr, line.color);
   cairo_stroke(cr);
   // A miter reaches at most miter limit (4) x half the width from its corner; a pixel more for
@@ -119,6 +113,7 @@ struct Rasterizer::Impl {
   SurfacePtr surface;
   ContextPtr cr;
   DotSprites sprites;
+  StrokeMasks strokes;
   TextPainter text;
   /// The last frame was drawn to the end on last_background, so image.damage holds for it.
   bool last_complete = false;
@@ -185,7 +180,17 @@ struct Rasterizer::Impl {
     BlitDots(batch, image, sprites);
     cairo_surface_mark_dirty(surface.get());
   }
-  void draw(const Polyline& line) { DrawPolyline(cr.get(), line, image.damage); }
+  void draw(const Polyline& line) {
+    // Whether a line goes through a mask depends on the line alone, never on the frames drawn
+    // before, so the pixels do not depend on which thread drew what
+    if (line.still) {
+      cairo_surface_flush(surface.get());
+      const bool masked = strokes.draw(line, image);
+      cairo_surface_mark_dirty(surface.get());
+      if (masked) return;
+    }
+    DrawPolyline(cr.get(), line, image.damage);  // a moving line, or one across much of the frame
+  }
   void draw(const Rect& rect) { DrawRect(cr.get(), rect, image.damage); }
   void draw(const Text& t) {
     if (const auto ink = text.draw(cr.get(), t))
@@ -206,6 +211,7 @@ const Image& Rasterizer::draw(const DrawList& list) {
     throw std::runtime_error(
         fmt::format("Cairo failed to draw a frame: {}", cairo_status_to_string(status)));
   impl_->last_complete = true;
+  impl_->strokes.end_frame();
   return impl_->image;
 }
 

@@ -73,6 +73,20 @@ void SetSourceColor(cairo_t* cr, const Rgba& c) {
                         ColorByte(c.a) / 255.0);
 }
 
+void TracePolyline(cairo_t* cr, const Polyline& line) {
+  cairo_new_path(cr);
+  cairo_move_to(cr, line.points[0].x, line.points[0].y);
+  for (std::size_t i = 1; i < line.points.size(); ++i)
+    cairo_line_to(cr, line.points[i].x, line.points[i].y);
+  if (line.closed) cairo_close_path(cr);
+  cairo_set_line_width(cr, line.width);
+  const double dash = line.dash;
+  cairo_set_dash(cr, &dash, line.dash > 0 ? 1 : 0, 0);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+  cairo_set_miter_limit(cr, 4);
+}
+
 TextPainter::~TextPainter() {
   for (cairo_font_face_t* f : faces_)
     if (f) cairo_font_face_destroy(f);

@@ -12,6 +12,10 @@ namespace warpreel {
 /// Sets c, quantised to bytes as the dot blitter and the SVG writer quantise it, as cr's source.
 void SetSourceColor(cairo_t* cr, const Rgba& c);
 
+/// Sets cr's path to the line and its stroke to the line's width and dash (points finite, at
+/// least two; butt caps and mitred joins with SVG's miter limit 4, as the raster's context has).
+void TracePolyline(cairo_t* cr, const Polyline& line);
+
 /// Draws Text items; resolves the regular and bold faces on first use.
 class TextPainter {
  public:

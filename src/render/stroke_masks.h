@@ -1,0 +1,46 @@
+#pragma once
+// Polylines drawn through coverage masks: Cairo strokes a line once into an 8-bit mask, and each
+// frame that shows the same line again (a planar domain's outline holds still through a whole
+// scene) only blends the mask in with the line's colour, as the dot blitter blends its sprites.
+// The raster sends the lines marked still through here, cached or not, so their pixels do not
+// depend on which frames a rasterizer drew before; a mask costs more than a stroke the first time
+// (0.1 ms or so for a 700 px circle), so moving lines are stroked straight onto the frame.
+#include <cstdint>
+#include <vector>
+
+#include "render/drawlist.h"
+#include "render/raster.h"
+
+namespace warpreel {
+
+class StrokeMasks {
+ public:
+  /// Lines whose box is larger than this many pixels are not masked (say so by returning false);
+  /// their masks would cost more memory than their strokes cost time.
+  static constexpr long kMaxPixels = 1 << 20;
+
+  /// Draws line over image and marks its damage; false when the line is too large for a mask
+  /// (nothing drawn then). Lines with no finite points or no width draw nothing and return true.
+  bool draw(const Polyline& line, Image& image);
+  /// Forgets the masks that neither this frame nor the one before used.
+  void end_frame();
+
+ private:
+  struct Mask {
+    std::uint64_t hash = 0;
+    Polyline shape;  ///< the line with its colour cleared: what the coverage depends on
+    int x0 = 0, y0 = 0, width = 0, height = 0, stride = 0;
+    std::vector<std::uint8_t> coverage;
+    struct Run {
+      int y, x0, x1;  ///< a row's columns [x0, x1) of coverage above zero
+    };
+    std::vector<Run> runs;   ///< an outline's box is mostly empty: only these are blended
+    std::uint64_t used = 0;  ///< the frame that last drew it
+  };
+  const Mask* find_or_build(const Polyline& shape, std::uint64_t hash, const Image& image);
+
+  std::vector<Mask> masks_;
+  std::uint64_t frame_ = 1;
+};
+
+}  // namespace warpreel
