@@ -104,9 +104,9 @@ Table EncoderTable(const Context& context) {
          s.yuv444 ? None() : Number(yuv_psnr, "{:.2f}"), Number(RgbPsnr(path, images), "{:.2f}")});
   }
   table.notes = {fmt::format("{} frames ({:.0f} s) from the first move; encode = conversion to YUV "
-                             "+ encoder + flush, 2 encoder "
-                             "threads; VP9's preset maps medium to cpu-used 3.",
-                             frames, double(frames) / fps),
+                             "+ encoder + flush, {} encoder threads; VP9's preset maps medium to "
+                             "cpu-used 3.",
+                             frames, double(frames) / fps, kEncoderThreads),
                  "PSNR YUV: against our lossless yuv420p frames (none for 4:4:4, which has more "
                  "chroma than they do); PSNR RGB: "
                  "the decoded video as a player converts it, against the frames we drew."};

@@ -85,9 +85,9 @@ Table QualityTable(const Context& context) {
                           Number(c.psnr, "{:.2f}"), Number(c.psnr_y, "{:.2f}")});
   }
   table.notes = {
-      "render: compose + rasterise + convert to yuv420p on one thread; encode: x264 (its own 2 "
-      "threads), the "
-      "flush of its lookahead included.",
+      fmt::format("render: compose + rasterise + convert to yuv420p on one thread; encode: x264 "
+                  "(its own {} threads), the flush of its lookahead included.",
+                  kEncoderThreads),
       "PSNR: the decoded H.264 against our lossless yuv420p frames (the same conversion, written "
       "as y4m), over all "
       "Y, U and V samples; Mbit/s is the clip's size over its duration.",

@@ -35,6 +35,14 @@ struct EncodeSettings {
   std::string gif_dither = "sierra2_4a";
 };
 
+/// Encoder threads, fixed rather than one per core: x264 and libvpx output depends on the thread
+/// count, and the same frames must give the same bytes on every machine. Three is what x264 picks
+/// by itself on two cores (and so what ffmpeg's default gives the floor we are measured against):
+/// at preset veryfast, 10k dots at 1080p rendered 1.27-1.33x the floor with two and 1.15-1.18x
+/// with three (two interleaved runs of six rounds), about the same at ultrafast and medium, for
+/// 15-35 MB more memory.
+inline constexpr int kEncoderThreads = 3;
+
 /// A frame as Cairo draws it: CAIRO_FORMAT_ARGB32 (native-endian 0xAARRGGBB), opaque.
 struct FrameView {
   const std::uint8_t* data = nullptr;
