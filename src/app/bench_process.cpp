@@ -65,7 +65,11 @@ Timed RunTimed(const std::vector<std::string>& argv) {
     if (done == pid) break;
     if (done < 0) return t;
     t.peak_mb = std::max(t.peak_mb, TreePeakMb(pid));
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // VmHWM is a high-water mark, so sparse samples miss only what a process adds in its last
+    // moments; sampling every 5 ms throughout cost a render at 1080p 3-20% of its wall time
+    // (each wake-up of this thread pre-empts a render worker at nice 19), ffmpeg less
+    const bool starting = SecondsSince(start) < 0.25;
+    std::this_thread::sleep_for(std::chrono::milliseconds(starting ? 5 : 50));
   }
   t.seconds = SecondsSince(start);
   t.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;

@@ -74,7 +74,7 @@ Table TargetTable(const Context& context) {
   }
   table.notes = {fmt::format(
       "In-process rows: best of {} on one thread. Whole processes: median wall time, peak "
-      "resident memory sampled every 5 ms.",
+      "resident memory (VmHWM) read every 5 ms for 0.25 s, then every 50 ms.",
       repeats)};
   return table;
 }
