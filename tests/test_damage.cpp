@@ -20,12 +20,6 @@ using namespace warpreel;
 
 namespace {
 
-std::uint32_t Pixel(const Image& im, int x, int y) {
-  std::uint32_t v;
-  std::memcpy(&v, im.pixels.data() + std::size_t(y) * im.stride + 4 * x, 4);
-  return v;
-}
-
 /// The number of pixels in clean tiles that are not the background (0 when the claim holds).
 int BrokenClaims(const Image& im) {
   const Damage& d = im.damage;
@@ -33,7 +27,7 @@ int BrokenClaims(const Image& im) {
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x)
       if (!d.dirty(x / Damage::kTileWidth, y / Damage::kTileHeight) &&
-          Pixel(im, x, y) != d.background)
+          im.pixel(x, y) != d.background)
         ++broken;
   return broken;
 }

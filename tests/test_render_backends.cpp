@@ -25,12 +25,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::uint32_t Pixel(const Image& im, int x, int y) {
-  std::uint32_t v;
-  std::memcpy(&v, im.pixels.data() + std::size_t(y) * im.stride + 4 * x, 4);
-  return v;
-}
-
 /// A list on a transparent background, so alpha is exactly the coverage drawn.
 DrawList Transparent(int w, int h) {
   DrawList list;
@@ -58,7 +52,7 @@ Moments AlphaMoments(const Image& im) {
   Moments m;
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x) {
-      const double a = (Pixel(im, x, y) >> 24) / 255.0;
+      const double a = (im.pixel(x, y) >> 24) / 255.0;
       m.sum += a;
       m.x += a * (x + 0.5);
       m.y += a * (y + 0.5);
@@ -201,8 +195,8 @@ TEST_CASE("a rim adds a translucent ring centred on the dot's edge", "[render]")
   const Image& im = raster.draw(OneDot({30.2f, 20.6f}, r, w));
   CHECK(AlphaMoments(im).sum == Approx(expected).epsilon(0.02));
   // At the dot's edge the white fill is darkened by the rim; the centre stays white.
-  CHECK((Pixel(im, 30, 20) & 0xffffff) == 0xffffff);
-  CHECK(((Pixel(im, 30 + 4, 20) >> 8) & 0xff) < 0xc0);
+  CHECK((im.pixel(30, 20) & 0xffffff) == 0xffffff);
+  CHECK(((im.pixel(30 + 4, 20) >> 8) & 0xff) < 0xc0);
 }
 
 TEST_CASE("overlapping translucent dots keep pixels validly premultiplied", "[render]") {
@@ -216,7 +210,7 @@ TEST_CASE("overlapping translucent dots keep pixels validly premultiplied", "[re
   bool valid = true;
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x) {
-      const std::uint32_t v = Pixel(im, x, y), a = v >> 24;
+      const std::uint32_t v = im.pixel(x, y), a = v >> 24;
       valid &= ((v >> 16) & 0xff) <= a && ((v >> 8) & 0xff) <= a && (v & 0xff) <= a;
     }
   CHECK(valid);
@@ -325,7 +319,7 @@ TEST_CASE("the SVG and the raster agree on a dot's place, size and colour", "[re
   CHECK(svg.find("<g fill=\"#ff0000\">\n<circle cx=\"40\" cy=\"30\" r=\"4\"/>") !=
         std::string::npos);
   Rasterizer raster;
-  CHECK((Pixel(raster.draw(list), 12, 7) & 0xffffff) == 0x3399ff);
+  CHECK((raster.draw(list).pixel(12, 7) & 0xffffff) == 0x3399ff);
 }
 
 TEST_CASE("ValidUtf8 keeps valid text and replaces what XML or Cairo would reject", "[render]") {

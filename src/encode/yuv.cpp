@@ -95,8 +95,6 @@ void RowPair(const std::uint32_t* const rows[4], int from, int width, std::uint8
   }
 }
 
-// Chroma sample i sits on luma column 2i and takes columns 2i-1, 2i, 2i+1 weighted 1 2 1; the
-// sums start one column early (index = column + 1), with the edge columns repeated.
 /// Cb and Cr of one 4:2:0 sample from its filtered sums of 32 pixels' B,R and G,A halves.
 inline void Chroma(std::uint32_t br, std::uint32_t ga, std::uint8_t& cb, std::uint8_t& cr) {
   const std::int32_t b = Low(br), r = High(br), g = Low(ga);
@@ -104,6 +102,8 @@ inline void Chroma(std::uint32_t br, std::uint32_t ga, std::uint8_t& cb, std::ui
   cr = Clamp8((kCrB * b + kCrG * g + kCrR * r + kChromaOffset) >> kChromaShift);
 }
 
+// Chroma sample i sits on luma column 2i and takes columns 2i-1, 2i, 2i+1 weighted 1 2 1; the
+// sums start one column early (index = column + 1), with the edge columns repeated.
 void ChromaRow(const ColumnSums& sums, int from, int chroma_width, std::uint8_t* cb,
                std::uint8_t* cr) {
   for (int i = from; i < chroma_width; ++i) {
@@ -269,25 +269,13 @@ void DirtyRuns(const Damage* damage, int j, int width, int height, std::vector<R
   }
   const int top = std::max(0, 2 * j - 1) / Damage::kTileHeight;
   const int bottom = std::min(height - 1, 2 * j + 2) / Damage::kTileHeight;
-  const auto dirty = [&](int c) {
-    for (int r = top; r <= bottom; ++r)
-      if (damage->dirty(c, r)) return true;
-    return false;
-  };
-  for (int c = 0; c < damage->columns;) {
-    if (!dirty(c)) {
-      ++c;
-      continue;
-    }
-    int end = c + 1;
-    while (end < damage->columns && dirty(end)) ++end;
-    const Run run{c * Damage::kTileWidth, std::min(width, end * Damage::kTileWidth)};
+  damage->ForEachRun(top, bottom, [&](int c0, int c1) {
+    const Run run{c0 * Damage::kTileWidth, std::min(width, c1 * Damage::kTileWidth)};
     if (!runs.empty() && run.begin - runs.back().end <= 2 * kRunMargin)
       runs.back().end = run.end;
     else
       runs.push_back(run);
-    c = end;
-  }
+  });
 }
 
 }  // namespace

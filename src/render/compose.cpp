@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <type_traits>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -171,22 +173,31 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   Camera camera =
       Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
 
-  // Guides under the points, cross-faded during a move; a domain that stays where it is (a disk
-  // to a disk) stays drawn, rather than dimming mid-move as two translucent copies would
-  bool same_guides = state.a == state.b;
-  if (!same_guides) {
-    DrawList guides_a, guides_b;
-    DrawDomainOutline(a, pa, camera, 1, px, guides_a);
-    DrawDomainOutline(b, pb, camera, 1, px, guides_b);
-    same_guides = guides_a.items == guides_b.items;
-  }
-  const std::size_t guides_from = list.items.size();
-  if (!same_guides) DrawDomainOutline(a, pa, camera, static_cast<float>(1 - state.s), px, list);
-  DrawDomainOutline(b, pb, camera, same_guides ? 1.0f : static_cast<float>(state.s), px, list);
-  // Planar domains are seen from a camera that does not move: their outlines hold still
-  if (!IsSpatial(a.warp->domain()) && !IsSpatial(b.warp->domain()))
-    for (std::size_t i = guides_from; i < list.items.size(); ++i)
-      if (auto* line = std::get_if<Polyline>(&list.items[i])) line->still = true;
+  // Guides under the points, drawn at full strength and cross-faded during a move; a domain that
+  // stays where it is (a disk to a disk) stays drawn, rather than dimming mid-move as two
+  // translucent copies would. Planar domains are seen from a camera that does not move: their
+  // outlines hold still.
+  DrawList guides_a, guides_b;
+  DrawDomainOutline(b, pb, camera, 1, px, guides_b);
+  if (state.a != state.b) DrawDomainOutline(a, pa, camera, 1, px, guides_a);
+  const bool same_guides = state.a == state.b || guides_a.items == guides_b.items;
+  const bool still = !IsSpatial(a.warp->domain()) && !IsSpatial(b.warp->domain());
+  const auto add_guides = [&](DrawList& guides, float alpha) {
+    if (alpha <= 0.004f) return;  // as DrawDomainOutline skips a faded-out outline
+    for (DrawItem& item : guides.items) {
+      std::visit(
+          [&](auto& x) {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, Polyline>) x.still = still;
+            if constexpr (std::is_same_v<T, Polyline> || std::is_same_v<T, Text>)
+              x.color.a *= alpha;
+          },
+          item);
+      list.items.push_back(std::move(item));
+    }
+  };
+  if (!same_guides) add_guides(guides_a, static_cast<float>(1 - state.s));
+  add_guides(guides_b, same_guides ? 1.0f : static_cast<float>(state.s));
   if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
     DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list);
 

@@ -59,6 +59,27 @@ struct Damage {
   bool dirty(int column, int row) const {
     return tiles[static_cast<std::size_t>(row) * columns + column] != 0;
   }
+
+  /// Calls f(c0, c1) for each maximal run of tile columns [c0, c1) with a dirty tile in any of
+  /// the tile rows top..bottom, left to right.
+  template <class F>
+  void ForEachRun(int top, int bottom, F f) const {
+    const auto any = [&](int c) {
+      for (int r = top; r <= bottom; ++r)
+        if (dirty(c, r)) return true;
+      return false;
+    };
+    for (int c = 0; c < columns;) {
+      if (!any(c)) {
+        ++c;
+        continue;
+      }
+      int end = c + 1;
+      while (end < columns && any(end)) ++end;
+      f(c, end);
+      c = end;
+    }
+  }
 };
 
 }  // namespace warpreel

@@ -25,23 +25,12 @@ struct ChunkColor {
 };
 
 ChunkColor Pack(const Rgba& c) {
-  const std::uint32_t a = ColorByte(c.a);
-  const auto premultiplied = [a](float v) { return Div255(std::uint16_t(ColorByte(v) * a)); };
-  const std::uint32_t argb =
-      (a << 24) | (premultiplied(c.r) << 16) | (premultiplied(c.g) << 8) | premultiplied(c.b);
+  const std::uint32_t argb = PremultipliedArgb(c), a = argb >> 24;
   ChunkColor packed;
   for (int i = 0; i < kDotChunk; ++i) std::memcpy(packed.channel + 4 * i, &argb, 4);
   std::fill_n(packed.alpha, kChunkBytes, std::uint8_t(a));
   packed.visible = a > 0;
   return packed;
-}
-
-/// Premultiplied "over" of one byte: source channel s with alpha a at coverage c onto d. The
-/// result stays <= 255 (the source is <= its alpha, the kept destination <= 255 - alpha), and
-/// coverage 0 returns d exactly.
-inline std::uint8_t OverByte(std::uint8_t d, std::uint16_t c, std::uint8_t s, std::uint8_t a) {
-  const std::uint16_t keep = 255 - Div255(c * a);
-  return std::uint8_t(Div255(c * s) + Div255(d * keep));
 }
 
 /// OverByte for whole chunks: a fixed trip count, so -O2 turns it into straight vector code.

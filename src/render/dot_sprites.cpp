@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "render/raster_color.h"
+
 namespace warpreel {
 namespace {
 

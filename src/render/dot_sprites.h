@@ -19,12 +19,6 @@ inline constexpr float kMaxDotRadius = 64;
 /// loop has a fixed trip count and compiles to vector code at -O2.
 inline constexpr int kDotChunk = 4;
 
-/// x / 255 rounded to nearest, exact for x <= 255 * 255; 16-bit, so it vectorises to pmullw.
-inline std::uint16_t Div255(std::uint16_t x) {
-  x += 128;
-  return (x + (x >> 8)) >> 8;
-}
-
 /// Chunks [begin, end) of a sprite row whose coverage is not zero.
 struct SpriteSpan {
   int begin = 0, end = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // A backend-independent list of what a frame shows, in pixel coordinates (origin top left).
 // The Cairo raster and the SVG writer both consume it, so a video frame and its SVG agree.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -43,6 +44,14 @@ struct Polyline {
   bool still = false;
   friend bool operator==(const Polyline&, const Polyline&) = default;
 };
+
+/// True for a line the backends draw: two or more points, all finite, and a positive width.
+inline bool HasStroke(const Polyline& line) {
+  if (line.points.size() < 2 || !(line.width > 0)) return false;
+  for (Vec2f p : line.points)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  return true;
+}
 
 /// An axis-aligned filled rectangle (chart bars, panel backgrounds, histogram cells).
 struct Rect {

@@ -61,18 +61,13 @@ SurfacePtr SurfaceOver(const Image& image) {
   return surface;
 }
 
+/// Strokes line (HasStroke) straight onto the frame.
 void DrawPolyline(cairo_t* cr, const Polyline& line, Damage& damage) {
-  if (line.points.size() < 2 || !(line.width > 0)) return;
-  for (Vec2f p : line.points)
-    if (!Finite(p)) return;  // the SVG writer skips the same lines
   TracePolyline(cr, line);
   SetSourceColor(cr, line.color);
   cairo_stroke(cr);
-  // A miter reaches at most miter limit (4) x half the width from its corner; a pixel more for
-  // the antialiased edge
-  Vec2f lo = line.points[0], hi = lo;
-  for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  damage.mark(lo.x, lo.y, hi.x, hi.y, 2.0 * line.width + 1);
+  const PixelBox box = StrokeReach(line, damage.width, damage.height);
+  damage.mark(box.x0, box.y0, box.x1, box.y1);
 }
 
 void DrawRect(cairo_t* cr, const Rect& rect, Damage& damage) {
@@ -88,22 +83,15 @@ void DrawRect(cairo_t* cr, const Rect& rect, Damage& damage) {
 /// Sets every pixel of the tiles damage marks to its background.
 void ClearTiles(Image& image, const Damage& damage) {
   for (int r = 0; r < damage.rows; ++r)
-    for (int c = 0; c < damage.columns;) {
-      if (!damage.dirty(c, r)) {
-        ++c;
-        continue;
-      }
-      int end = c;
-      while (end < damage.columns && damage.dirty(end, r)) ++end;
-      const int x0 = c * Damage::kTileWidth, x1 = std::min(image.width, end * Damage::kTileWidth);
+    damage.ForEachRun(r, r, [&](int c0, int c1) {
+      const int x0 = c0 * Damage::kTileWidth, x1 = std::min(image.width, c1 * Damage::kTileWidth);
       const int y1 = std::min(image.height, (r + 1) * Damage::kTileHeight);
       for (int y = r * Damage::kTileHeight; y < y1; ++y) {
         auto* row =
             reinterpret_cast<std::uint32_t*>(image.pixels.data() + std::size_t(y) * image.stride);
         std::fill(row + x0, row + x1, damage.background);
       }
-      c = end;
-    }
+    });
 }
 
 }  // namespace
@@ -160,18 +148,12 @@ struct Rasterizer::Impl {
       SetSourceColor(c, background);
       cairo_paint(c);
       cairo_surface_flush(surface.get());
-      std::uint32_t pixel;  // a solid paint: every pixel is the same
-      std::memcpy(&pixel, image.pixels.data(), sizeof pixel);
-      image.damage.background = pixel;
+      image.damage.background = image.pixel(0, 0);  // a solid paint: every pixel is the same
       last_background = background;
     }
     image.damage.reset(image.width, image.height, image.damage.background);
     cairo_set_operator(c, CAIRO_OPERATOR_OVER);
     cairo_set_antialias(c, CAIRO_ANTIALIAS_DEFAULT);
-    cairo_set_line_cap(c, CAIRO_LINE_CAP_BUTT);
-    cairo_set_line_join(c, CAIRO_LINE_JOIN_MITER);
-    // SVG's default miter limit, so sharp corners of grid lines look the same in both.
-    cairo_set_miter_limit(c, 4);
   }
 
   void draw(const DotBatch& batch) {
@@ -181,6 +163,7 @@ struct Rasterizer::Impl {
     cairo_surface_mark_dirty(surface.get());
   }
   void draw(const Polyline& line) {
+    if (!HasStroke(line)) return;  // the SVG writer skips the same lines
     // Whether a line goes through a mask depends on the line alone, never on the frames drawn
     // before, so the pixels do not depend on which thread drew what
     if (line.still) {

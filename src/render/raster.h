@@ -2,6 +2,7 @@
 // Rasterises a DrawList into an ARGB32 image with Cairo (lines, text, rectangles) and a sprite
 // blitter for dots (Cairo's arc+fill per dot is ten times too slow for 10k dots).
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +17,12 @@ struct Image {
   int width = 0, height = 0;
   int stride = 0;  ///< bytes per row
   std::vector<std::uint8_t> pixels;
+  /// The ARGB32 word of pixel (x, y).
+  std::uint32_t pixel(int x, int y) const {
+    std::uint32_t v;
+    std::memcpy(&v, pixels.data() + std::size_t(y) * stride + 4 * std::size_t(x), sizeof v);
+    return v;
+  }
   /// The tiles that may differ from the background (known only for a Rasterizer's frames).
   Damage damage;
 };

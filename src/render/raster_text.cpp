@@ -84,6 +84,7 @@ void TracePolyline(cairo_t* cr, const Polyline& line) {
   cairo_set_dash(cr, &dash, line.dash > 0 ? 1 : 0, 0);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+  // SVG's default miter limit, so sharp corners of grid lines look the same in both.
   cairo_set_miter_limit(cr, 4);
 }
 

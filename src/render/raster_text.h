@@ -13,7 +13,7 @@ namespace warpreel {
 void SetSourceColor(cairo_t* cr, const Rgba& c);
 
 /// Sets cr's path to the line and its stroke to the line's width and dash (points finite, at
-/// least two; butt caps and mitred joins with SVG's miter limit 4, as the raster's context has).
+/// least two), with butt caps and mitred joins at SVG's miter limit 4.
 void TracePolyline(cairo_t* cr, const Polyline& line);
 
 /// Draws Text items; resolves the regular and bold faces on first use.

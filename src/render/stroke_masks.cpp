@@ -29,14 +29,14 @@ std::uint64_t HashShape(const Polyline& line) {
   return Mix(Mix(Mix(h, Bits(line.width)), Bits(line.dash)), line.closed ? 1 : 0);
 }
 
-/// Where a line's stroke can reach: its points' box grown by the miter's reach (miter limit 4 x
-/// half the width) and a pixel for the antialiased edge, in whole pixels, clipped to the frame.
-struct Box {
-  int x0, y0, x1, y1;
-  long pixels() const { return long(std::max(0, x1 - x0)) * std::max(0, y1 - y0); }
-};
+/// The same line but for its colour: the same coverage.
+bool SameShape(const Polyline& a, const Polyline& b) {
+  return a.points == b.points && a.width == b.width && a.closed == b.closed && a.dash == b.dash;
+}
 
-Box StrokeBox(const Polyline& line, int width, int height) {
+}  // namespace
+
+PixelBox StrokeReach(const Polyline& line, int width, int height) {
   Vec2f lo = line.points[0], hi = lo;
   for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
   const double pad = 2.0 * line.width + 1;
@@ -50,20 +50,17 @@ Box StrokeBox(const Polyline& line, int width, int height) {
           ceil_to(hi.y + pad, height)};
 }
 
-}  // namespace
-
-const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& shape, std::uint64_t hash,
-                                                    const Image& image) {
-  const Box box = StrokeBox(shape, image.width, image.height);
+const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& line, const PixelBox& box) {
+  const std::uint64_t hash = HashShape(line);
   for (Mask& m : masks_)
     if (m.hash == hash && m.x0 == box.x0 && m.y0 == box.y0 && m.width == box.x1 - box.x0 &&
-        m.height == box.y1 - box.y0 && m.shape == shape) {
+        m.height == box.y1 - box.y0 && SameShape(m.shape, line)) {
       m.used = frame_;
       return &m;
     }
   Mask m;
   m.hash = hash;
-  m.shape = shape;
+  m.shape = line;
   m.x0 = box.x0, m.y0 = box.y0, m.width = box.x1 - box.x0, m.height = box.y1 - box.y0;
   m.used = frame_;
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_A8, m.width, m.height);
@@ -71,7 +68,7 @@ const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& shape, std::
   // An integer shift keeps every point's place in its pixel: the coverage of a stroke made
   // straight onto the frame, as the context there is set up
   cairo_translate(cr, -m.x0, -m.y0);
-  TracePolyline(cr, shape);
+  TracePolyline(cr, line);
   cairo_set_source_rgba(cr, 0, 0, 0, 1);
   cairo_stroke(cr);
   cairo_surface_flush(surface);
@@ -99,21 +96,15 @@ const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& shape, std::
 }
 
 bool StrokeMasks::draw(const Polyline& line, Image& image) {
-  if (line.points.size() < 2 || !(line.width > 0)) return true;
-  for (Vec2f p : line.points)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return true;  // as the SVG writer skips it
-  if (StrokeBox(line, image.width, image.height).pixels() > kMaxPixels) return false;
-  Polyline shape = line;
-  shape.color = {};
-  const Mask* m = find_or_build(shape, HashShape(shape), image);
+  const PixelBox box = StrokeReach(line, image.width, image.height);
+  if (box.pixels() > kMaxPixels) return false;
+  const Mask* m = find_or_build(line, box);
   if (!m) return false;
   if (m->width <= 0 || m->height <= 0) return true;  // wholly outside the frame
   // The colour premultiplied, in the bytes' memory order (as the dot blitter packs it)
-  const std::uint32_t a = ColorByte(line.color.a);
+  const std::uint32_t argb = PremultipliedArgb(line.color);
+  const std::uint8_t a = argb >> 24;
   if (a == 0) return true;
-  const auto premultiplied = [a](float v) { return Div255(std::uint16_t(ColorByte(v) * a)); };
-  const std::uint32_t argb = (a << 24) | (premultiplied(line.color.r) << 16) |
-                             (premultiplied(line.color.g) << 8) | premultiplied(line.color.b);
   std::uint8_t channel[4];
   std::memcpy(channel, &argb, 4);
   for (const Mask::Run& run : m->runs) {
@@ -122,9 +113,7 @@ bool StrokeMasks::draw(const Polyline& line, Image& image) {
     for (int x = run.x0; x < run.x1; ++x) {
       const std::uint16_t c = cover[x];
       std::uint8_t* d = row + 4 * x;
-      const std::uint16_t keep = 255 - Div255(c * a);
-      for (int k = 0; k < 4; ++k)
-        d[k] = static_cast<std::uint8_t>(Div255(c * channel[k]) + Div255(d[k] * keep));
+      for (int k = 0; k < 4; ++k) d[k] = OverByte(d[k], c, channel[k], a);
     }
   }
   if (image.damage.known) image.damage.mark(m->x0, m->y0, m->x0 + m->width, m->y0 + m->height);

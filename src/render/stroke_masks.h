@@ -5,6 +5,7 @@
 // The raster sends the lines marked still through here, cached or not, so their pixels do not
 // depend on which frames a rasterizer drew before; a mask costs more than a stroke the first time
 // (0.1 ms or so for a 700 px circle), so moving lines are stroked straight onto the frame.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -13,14 +14,25 @@
 
 namespace warpreel {
 
+/// Pixels [x0, x1) x [y0, y1).
+struct PixelBox {
+  int x0, y0, x1, y1;
+  long pixels() const { return long(std::max(0, x1 - x0)) * std::max(0, y1 - y0); }
+};
+
+/// Where a line's stroke can reach in a width x height frame: its points' box grown by the
+/// miter's reach (miter limit 4 x half the width) and a pixel for the antialiased edge, in whole
+/// pixels, clipped to the frame. line.points not empty.
+PixelBox StrokeReach(const Polyline& line, int width, int height);
+
 class StrokeMasks {
  public:
   /// Lines whose box is larger than this many pixels are not masked (say so by returning false);
   /// their masks would cost more memory than their strokes cost time.
   static constexpr long kMaxPixels = 1 << 20;
 
-  /// Draws line over image and marks its damage; false when the line is too large for a mask
-  /// (nothing drawn then). Lines with no finite points or no width draw nothing and return true.
+  /// Draws line (HasStroke) over image and marks its damage; false when the line is too large
+  /// for a mask (nothing drawn then).
   bool draw(const Polyline& line, Image& image);
   /// Forgets the masks that neither this frame nor the one before used.
   void end_frame();
@@ -28,7 +40,7 @@ class StrokeMasks {
  private:
   struct Mask {
     std::uint64_t hash = 0;
-    Polyline shape;  ///< the line with its colour cleared: what the coverage depends on
+    Polyline shape;  ///< the line whose coverage it holds (its colour plays no part)
     int x0 = 0, y0 = 0, width = 0, height = 0, stride = 0;
     std::vector<std::uint8_t> coverage;
     struct Run {
@@ -37,7 +49,7 @@ class StrokeMasks {
     std::vector<Run> runs;   ///< an outline's box is mostly empty: only these are blended
     std::uint64_t used = 0;  ///< the frame that last drew it
   };
-  const Mask* find_or_build(const Polyline& shape, std::uint64_t hash, const Image& image);
+  const Mask* find_or_build(const Polyline& line, const PixelBox& box);
 
   std::vector<Mask> masks_;
   std::uint64_t frame_ = 1;

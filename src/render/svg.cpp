@@ -133,8 +133,7 @@ struct Writer {
   }
 
   void operator()(const Polyline& line) {
-    if (line.points.size() < 2 || !(line.width > 0)) return;
-    if (!std::all_of(line.points.begin(), line.points.end(), Finite)) return;
+    if (!HasStroke(line)) return;
     out += line.closed ? "<polygon points=\"" : "<polyline points=\"";
     for (std::size_t i = 0; i < line.points.size(); ++i) {
       if (i) out += ' ';
