@@ -43,6 +43,24 @@ TEST_CASE("two renders, with different thread counts, are byte-identical", "[cli
   CHECK(x == y);
 }
 
+TEST_CASE("a held picture written again is the frame drawn anew", "[cli]") {
+  // The triangle scene is planar and holds each of its stages: without per-frame files its held
+  // frames are drawn once and fed again; with --png-frames every frame is drawn. Same bytes, in
+  // every format
+  TempDir dir("repeats");
+  for (const char* ext : {"y4m", "mp4", "gif"}) {
+    INFO(ext);
+    const std::string common = "render triangle --size 256x144 --fps 10 --quiet ";
+    auto a = RunWarpreel(common + "-o a." + ext, dir.path);
+    auto b = RunWarpreel(common + "--png-frames png_" + ext + " -o b." + ext, dir.path);
+    REQUIRE(a.status == 0);
+    REQUIRE(b.status == 0);
+    const std::string x = ReadFile(dir.path / ("a." + std::string(ext)));
+    CHECK(x.size() > 1000);
+    CHECK(x == ReadFile(dir.path / ("b." + std::string(ext))));
+  }
+}
+
 TEST_CASE("a misspelled warp is an error with its line, exit 1 and no output", "[cli]") {
   TempDir dir("badwarp");
   WriteFile(dir.path / "scene.toml", "[points]\ncount = 16\n\n[[stage]]\nwarp = \"square\"\n\n[[stage]]\nwarp = \"cosine_hemisphre\"\n");

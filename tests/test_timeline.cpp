@@ -116,3 +116,56 @@ hold = 1
   REQUIRE(same.size() == 1);
   CHECK(same[0] == held[0]);
 }
+
+TEST_CASE("frames with equal panel times are one picture: holds repeat, orbits and keys do not",
+          "[anim][render]") {
+  // Every built-in scene at 15 fps: each frame whose times equal the previous frame's (the
+  // pipeline then feeds the previous frame again) composes to the same list
+  int repeats = 0, frames = 0;
+  for (const std::string& name : BuiltinSceneNames()) {
+    Scene scene = LoadScene(name, {});
+    StageCache cache(scene);
+    Composer composer(cache, 320, 180);
+    const int n = FrameCount(composer.duration(), 15);
+    std::vector<PanelTime> previous = composer.times(0);
+    std::vector<DrawItem> previous_items = composer.frame(0).items;
+    for (int f = 1; f < n; ++f, ++frames) {
+      const std::vector<PanelTime> times = composer.times(f / 15.0);
+      const std::vector<DrawItem> items = composer.frame(f / 15.0).items;
+      CHECK(composer.draw(times).items == items);
+      if (times == previous) {
+        INFO(name << " frame " << f);
+        CHECK(items == previous_items);
+        ++repeats;
+      }
+      previous = times;
+      previous_items = items;
+    }
+  }
+  CHECK(repeats > 0);
+  CHECK(repeats < frames);
+
+  // A planar hold repeats; a 3D hold does not (the camera orbits), nor does a keyframed stage's
+  Scene scene = ParseScene(R"(
+view = { orbit = 10 }
+[[stage]]
+warp = "square"
+hold = 1
+[[stage]]
+warp = "uniform_hemisphere"
+transition = 1
+hold = 1
+[[stage]]
+warp = "exponential"
+transition = 1
+hold = 2
+rate = { keys = [[0, 1], [1.5, 3]] }
+)",
+                           "t.toml", "t");
+  StageCache cache(scene);
+  Composer composer(cache, 320, 180);
+  CHECK(composer.times(0.2) == composer.times(0.6));  // the square's hold
+  CHECK(composer.times(2.2) != composer.times(2.6));  // the hemisphere's hold, orbiting
+  CHECK(composer.times(4.2) != composer.times(4.4));  // the rate still changing
+  CHECK(composer.times(5.6) == composer.times(5.9));  // past the last key: the rate holds
+}

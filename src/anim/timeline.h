@@ -14,6 +14,7 @@ struct TimelineState {
   int a = 0, b = 0;
   double s = 0;        ///< eased progress of the move, 0 while holding
   double local_t = 0;  ///< seconds since stage b's span began (its keyframes' clock)
+  friend bool operator==(const TimelineState&, const TimelineState&) = default;
 };
 
 class Timeline {

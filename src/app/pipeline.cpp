@@ -14,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include <sys/resource.h>
@@ -33,6 +34,12 @@ namespace {
 // Frames that may be finished ahead of the one the encoder waits for, per worker (a 1080p frame
 // in the window is 3 MB of YUV).
 constexpr int kWindowPerThread = 3;
+
+/// A frame ready for the encoder: converted, or the previous frame again.
+struct Finished {
+  PreparedFrame frame;
+  bool repeat = false;
+};
 
 // How long the encoder thread waits for a worker's frame before drawing it itself: a few times
 // what a frame costs in CPU, so only a worker that is not getting the CPU loses its frame.
@@ -92,11 +99,12 @@ RenderStats RunRender(const RenderJob& job) {
   for (int pass = 0; pass < passes; ++pass) {
     std::mutex mutex;
     std::condition_variable ready, room;
-    std::map<int, PreparedFrame> done;  // finished frames waiting for their turn
+    std::map<int, Finished> done;  // finished frames waiting for their turn
     int next_claim = job.first, next_write = job.first;
     std::exception_ptr failure;
     bool stop = false;
     int window = kWindowPerThread * threads;
+    int held = 0;  // 1 while the encoder thread keeps a frame to repeat: it takes a window place
     std::int64_t frame_cpu_ns = 0;  // a worker's CPU time per frame, a running mean (under mutex)
 
     // Frames below this one are written or being drawn by the encoder thread: a worker still on
@@ -106,10 +114,21 @@ RenderStats RunRender(const RenderJob& job) {
     // Draws frame f. Its claimer (a worker, or the encoder thread taking a frame no worker has)
     // writes its per-frame files; the encoder thread drawing a claimed frame too does not. A
     // claimer without files to write returns nothing for a frame the encoder thread took over.
-    auto render = [&](Renderer& r, int f, bool claimer) -> std::optional<PreparedFrame> {
-      DrawList list = composer.frame(static_cast<double>(f) / job.fps);
-      PreparedFrame prepared;
-      const bool files = claimer && pass == 0 && (!job.svg_dir.empty() || !job.png_dir.empty());
+    const auto time = [&](int frame) { return static_cast<double>(frame) / job.fps; };
+    const bool files_wanted = !job.svg_dir.empty() || !job.png_dir.empty();
+    // A held picture is drawn once: a frame whose panels' times are the previous frame's is
+    // that frame again, and the encoder gets the previous one once more (unless every frame
+    // writes files of its own)
+    const auto repeats_previous = [&](int f) {
+      return job.format && !files_wanted && f > job.first && f < job.last &&
+             composer.times(time(f)) == composer.times(time(f - 1));
+    };
+
+    auto render = [&](Renderer& r, int f, bool claimer) -> std::optional<Finished> {
+      if (repeats_previous(f)) return Finished{{}, true};
+      DrawList list = composer.frame(time(f));
+      Finished prepared;
+      const bool files = claimer && pass == 0 && files_wanted;
       const auto given_up = [&] {
         return claimer && !files && f < wanted_from.load(std::memory_order_relaxed);
       };
@@ -126,9 +145,8 @@ RenderStats RunRender(const RenderJob& job) {
         }
         if (job.format) {
           if (!r.converter) r.converter = encoder_ready.get()->make_converter(pass);
-          prepared =
-              r.converter->convert(
-                  {image.pixels.data(), image.stride, image.width, image.height, &image.damage});
+          prepared.frame = r.converter->convert(
+              {image.pixels.data(), image.stride, image.width, image.height, &image.damage});
         }
       }
       return prepared;
@@ -144,16 +162,18 @@ RenderStats RunRender(const RenderJob& job) {
           int f;
           {
             std::unique_lock lock(mutex);
-            room.wait(lock, [&] { return stop || next_claim < next_write + window; });
+            room.wait(lock, [&] { return stop || next_claim < next_write + window - held; });
             if (stop || next_claim >= job.last) return;
             f = next_claim++;
           }
           const std::int64_t cpu_before = ThreadCpuNs();
-          std::optional<PreparedFrame> prepared = render(renderer, f, /*claimer=*/true);
+          std::optional<Finished> prepared = render(renderer, f, /*claimer=*/true);
           if (!prepared) continue;  // the encoder thread drew it
           const std::int64_t cpu = ThreadCpuNs() - cpu_before;
           std::lock_guard lock(mutex);
-          frame_cpu_ns = frame_cpu_ns ? frame_cpu_ns + (cpu - frame_cpu_ns) / 4 : cpu;
+          // (a repeat costs nothing, and would make the patience too short for a drawn frame)
+          if (!prepared->repeat)
+            frame_cpu_ns = frame_cpu_ns ? frame_cpu_ns + (cpu - frame_cpu_ns) / 4 : cpu;
           // The encoder thread may have drawn this frame itself meanwhile
           if (f >= next_write) done.emplace(f, std::move(*prepared));
           ready.notify_all();
@@ -185,9 +205,10 @@ RenderStats RunRender(const RenderJob& job) {
       // started it, or a starved worker has not finished it within the patience), it draws that
       // frame at its own priority, so a busy machine slows the workers but never stalls the render.
       std::optional<Renderer> own;
+      PreparedFrame last;  // the frame written last, for a repeat of it
       auto waiting_since = std::chrono::steady_clock::now();
       while (next_write < job.last) {
-        PreparedFrame frame;
+        Finished frame;
         enum class Draw { No, Claimed, Taken } draw = Draw::No;
         {
           std::unique_lock lock(mutex);
@@ -215,9 +236,17 @@ RenderStats RunRender(const RenderJob& job) {
           if (!own) own.emplace();
           frame = std::move(*render(*own, next_write, /*claimer=*/draw == Draw::Claimed));
         }
-        if (encoder) encoder->write(std::move(frame), pass);
+        if (encoder && frame.repeat) {
+          if (!last.impl()) throw std::logic_error("a repeated frame before any frame");
+          encoder->write(last.share(), pass);
+        } else if (encoder) {
+          // Kept only for a hold, in a place of the window, so that no more frames are in memory
+          last = repeats_previous(next_write + 1) ? frame.frame.share() : PreparedFrame();
+          encoder->write(std::move(frame.frame), pass);
+        }
         {
           std::lock_guard lock(mutex);
+          held = last.impl() ? 1 : 0;
           done.erase(next_write);  // a worker's copy of a frame drawn here
           ++next_write;
         }

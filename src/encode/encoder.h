@@ -59,10 +59,14 @@ class PreparedFrame {
  public:
   struct Impl {
     virtual ~Impl() = default;
+    /// Another handle on the same frame, its pixels shared rather than copied.
+    virtual std::unique_ptr<Impl> share() const = 0;
   };
   PreparedFrame() = default;
   explicit PreparedFrame(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
   Impl* impl() const { return impl_.get(); }
+  /// The same frame again, to feed it once more (a held picture): the encoders only read it.
+  PreparedFrame share() const { return impl_ ? PreparedFrame(impl_->share()) : PreparedFrame(); }
 
  private:
   std::unique_ptr<Impl> impl_;

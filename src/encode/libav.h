@@ -79,6 +79,11 @@ namespace warpreel {
 /// What a FrameConverter hands to the encoder: one frame in the encoder's pixel format.
 struct AvPreparedFrame final : PreparedFrame::Impl {
   explicit AvPreparedFrame(av::FramePtr f) : frame(std::move(f)) {}
+  std::unique_ptr<Impl> share() const override {
+    av::FramePtr copy(av_frame_clone(frame.get()));  // new references to the same buffers
+    if (!copy) throw EncodeError("out of memory sharing a frame");
+    return std::make_unique<AvPreparedFrame>(std::move(copy));
+  }
   av::FramePtr frame;
 };
 

@@ -147,9 +147,33 @@ Camera Composer::StageCamera(const Stage& stage, const View& view, const Layout&
   return camera;
 }
 
-void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& list) const {
+PanelTime Composer::PanelTimeOf(int p, const TimelineState& state, double t) const {
+  const Panel& panel = cache_->scene().panels[p];
+  PanelTime time;
+  if (panel.chart) {
+    time.chart_t = t;
+    return time;
+  }
+  const Stage& a = panel.stages[state.a];
+  const Stage& b = panel.stages[state.b];
+  time.state = state;
+  // DrawPanel reads the keyframes' clock only for stage b's parameters (a moving stage a shows
+  // its final ones), where every track holds before its first key and after its last; and the
+  // orbit only through StageCamera, which ignores it for planar stages
+  double first_key = 0, last_key = 0;
+  for (std::size_t i = 0; i < b.tracks.size(); ++i) {
+    first_key = i ? std::min(first_key, b.tracks[i].keys.front().t) : b.tracks[i].keys.front().t;
+    last_key = i ? std::max(last_key, b.tracks[i].keys.back().t) : b.tracks[i].keys.back().t;
+  }
+  time.state.local_t = std::clamp(state.local_t, first_key, last_key);
+  if (IsSpatial(a.warp->domain()) || IsSpatial(b.warp->domain())) time.orbit = OrbitTime(p, t);
+  return time;
+}
+
+void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const Scene& scene = cache_->scene();
   const Panel& panel = scene.panels[p];
+  const TimelineState& state = time.state;
   float px = static_cast<float>(height_) / 1080.0f;
   if (panel.chart) {
     Layout layout = PanelLayout(p);
@@ -157,7 +181,7 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
       list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px,
                                    kText, TextAnchor::Center, true});
     double margin = 0.08 * layout.width;
-    DrawChart(*panel.chart, charts_[p], t, layout.centre.x - layout.width / 2 + margin,
+    DrawChart(*panel.chart, charts_[p], time.chart_t, layout.centre.x - layout.width / 2 + margin,
               layout.centre.y - layout.height / 2, layout.centre.x + layout.width / 2 - margin,
               height_ - 0.02 * height_, px, list);
     return;
@@ -169,7 +193,7 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   WarpParams pb = StageParams(b, state.local_t);
   const View& view = panel.view ? *panel.view : scene.view;
   Layout layout = PanelLayout(p);
-  double orbit = OrbitTime(p, t);
+  const double orbit = time.orbit;
   Camera camera =
       Blend(StageCamera(a, view, layout, orbit), StageCamera(b, view, layout, orbit), state.s);
 
@@ -294,14 +318,27 @@ void Composer::DrawPanel(int p, const TimelineState& state, double t, DrawList& 
   estimate(b, pb, xb, alpha_b);
 }
 
+std::vector<PanelTime> Composer::times(double t) const {
+  const Scene& scene = cache_->scene();
+  std::vector<PanelTime> times;
+  for (std::size_t p = 0; p < scene.panels.size(); ++p)
+    times.push_back(PanelTimeOf(static_cast<int>(p),
+                                scene.panels[p].chart ? TimelineState{} : panels_[p].timeline.at(t),
+                                t));
+  return times;
+}
+
 DrawList Composer::frame(double t) const {
+  return draw(times(t));
+}
+
+DrawList Composer::draw(const std::vector<PanelTime>& times) const {
   DrawList list;
   list.width = width_;
   list.height = height_;
   const Scene& scene = cache_->scene();
   for (std::size_t p = 0; p < scene.panels.size(); ++p)
-    DrawPanel(static_cast<int>(p),
-              scene.panels[p].chart ? TimelineState{} : panels_[p].timeline.at(t), t, list);
+    DrawPanel(static_cast<int>(p), times[p], list);
   if (!scene.title.empty()) {
     float px = static_cast<float>(height_) / 1080.0f;
     list.items.emplace_back(Text{Vec2f(width_ / 2.0f, 0.065f * height_), scene.title, 36 * px,
@@ -320,7 +357,7 @@ DrawList Composer::still(int panel, int stage) const {
   list.width = width_;
   list.height = height_;
   TimelineState state{stage, stage, 0, end - timeline.start(stage)};
-  DrawPanel(panel, state, end, list);
+  DrawPanel(panel, PanelTimeOf(panel, state, end), list);
   return list;
 }
 

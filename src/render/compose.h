@@ -11,13 +11,29 @@
 
 namespace warpreel {
 
+/// All that a panel's picture takes from the clock at one instant, and nothing more: the
+/// stages and the move between them, the keyframes' clock only when a stage shown has keyframes,
+/// the orbit only when one is 3D, a chart's clock only for a chart. Two instants with equal
+/// PanelTimes in every panel are the same picture (a hold draws one frame many times).
+struct PanelTime {
+  TimelineState state;
+  double orbit = 0;    ///< seconds of orbit (OrbitTime)
+  double chart_t = 0;  ///< seconds, for a chart panel
+  friend bool operator==(const PanelTime&, const PanelTime&) = default;
+};
+
 class Composer {
  public:
   /// The cache must outlive the composer; frames are composed concurrently from many threads.
   Composer(const StageCache& cache, int width, int height);
   double duration() const { return duration_; }
-  /// The frame at t seconds.
+  /// The frame at t seconds: frame(t) == draw(times(t)).
   DrawList frame(double t) const;
+  /// Each panel's PanelTime at t seconds. Cheap: a frame whose times equal the previous frame's
+  /// is that frame again, without composing either.
+  std::vector<PanelTime> times(double t) const;
+  /// The frame for the panels' times.
+  DrawList draw(const std::vector<PanelTime>& times) const;
   /// Stage k of panel p on its own, at the end of its hold (keyframes at their last value).
   DrawList still(int panel, int stage) const;
 
@@ -34,7 +50,8 @@ class Composer {
   Layout PanelLayout(int p) const;
   Camera StageCamera(const Stage& stage, const View& view, const Layout& layout, double orbit_t) const;
   double OrbitTime(int p, double t) const;
-  void DrawPanel(int p, const TimelineState& state, double t, DrawList& list) const;
+  PanelTime PanelTimeOf(int p, const TimelineState& state, double t) const;
+  void DrawPanel(int p, const PanelTime& time, DrawList& list) const;
 
   const StageCache* cache_;
   int width_, height_;
