@@ -54,6 +54,17 @@ template <class Full>
                                                 Image& image, Full full) {
   const int row_begin = std::max(0, -y0), row_end = std::min(s.size, image.height - y0);
   const bool has_ring = !s.ring.empty();
+  if (x0 >= 0 && x0 + s.pitch <= image.width && row_begin == 0 && row_end == s.size) {
+    // Inside the image: every chunk of every row, whether covered or not (a chunk of coverage
+    // 0 keeps its pixels exactly), so that the loops' trip counts are the sprite's alone and
+    // the same for every dot of a batch: no branch to mispredict
+    const int chunks = s.pitch / kDotChunk;
+    std::uint8_t* row = image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0;
+    for (int sy = 0; sy < s.size; ++sy, row += image.stride)
+      for (int chunk = 0; chunk < chunks; ++chunk)
+        full(row + 4 * kDotChunk * chunk, std::size_t(4) * (sy * s.pitch + chunk * kDotChunk));
+    return;
+  }
   for (int sy = row_begin; sy < row_end; ++sy) {
     std::uint8_t* row = image.pixels.data() + std::size_t(y0 + sy) * image.stride;
     const std::size_t sprite_row = std::size_t(4) * sy * s.pitch;
