@@ -3,8 +3,12 @@
 
 #include <cairo.h>
 
+#include <sys/resource.h>
+
+#include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <thread>
 
 #include "cli.h"
 #include "encode/probe.h"
@@ -59,6 +63,58 @@ TEST_CASE("a held picture written again is the frame drawn anew", "[cli]") {
     CHECK(x.size() > 1000);
     CHECK(x == ReadFile(dir.path / ("b." + std::string(ext))));
   }
+}
+
+namespace {
+
+/// The nice values of a running process's threads, from /proc (empty once it has exited).
+std::vector<int> ThreadNiceValues(pid_t pid) {
+  std::vector<int> nice;
+  std::error_code error;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+    const std::string stat = ReadFile(task.path() / "stat");
+    const auto end_of_name = stat.rfind(')');  // the name may hold spaces and parentheses
+    if (end_of_name == std::string::npos) continue;
+    std::istringstream fields(stat.substr(end_of_name + 2));
+    std::string field;
+    // After the name: state is field 3 of stat(5), nice field 19
+    for (int i = 3; i < 19 && fields >> field; ++i) {
+    }
+    int value;
+    if (fields >> value) nice.push_back(value);
+  }
+  return nice;
+}
+
+}  // namespace
+
+TEST_CASE("render draws on threads of the lowest priority beside threads that are not", "[cli]") {
+  // The workers yield to the encoder (nice 19), which keeps the process's own priority: seen in
+  // /proc while a render runs
+  TempDir dir("nice");
+  const int base = getpriority(PRIO_PROCESS, 0);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (chdir(dir.path.c_str()) == 0)
+      execl(WARPREEL_BINARY, "warpreel", "render", "--quality", "draft", "--fps", "30", "--quiet",
+            "-o", "t.mp4", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool lowest = false, own = false;
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    for (int nice : ThreadNiceValues(pid)) {
+      lowest = lowest || nice == 19;
+      own = own || nice == base;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(lowest);
+  if (base < 19) CHECK(own);
 }
 
 TEST_CASE("a misspelled warp is an error with its line, exit 1 and no output", "[cli]") {
