@@ -16,6 +16,7 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -96,6 +97,22 @@ RenderStats RunRender(const RenderJob& job) {
     std::unique_ptr<FrameConverter> converter;
   };
 
+  const auto time = [&](int frame) { return static_cast<double>(frame) / job.fps; };
+  const bool files_wanted = !job.svg_dir.empty() || !job.png_dir.empty();
+  // A held picture is drawn once: a frame whose panels' times are the previous frame's is that
+  // frame again, and the encoder gets the previous one once more (unless every frame writes files
+  // of its own). Known for every frame before drawing starts: a few microseconds a frame.
+  std::vector<bool> repeats(static_cast<std::size_t>(total), false);
+  if (job.format && !files_wanted && total > 0) {
+    std::vector<PanelTime> previous = composer.times(time(job.first));
+    for (int f = job.first + 1; f < job.last; ++f) {
+      std::vector<PanelTime> now = composer.times(time(f));
+      repeats[f - job.first] = now == previous;
+      previous = std::move(now);
+    }
+  }
+  const auto repeats_previous = [&](int f) { return f < job.last && repeats[f - job.first]; };
+
   for (int pass = 0; pass < passes; ++pass) {
     std::mutex mutex;
     std::condition_variable ready, room;
@@ -114,16 +131,6 @@ RenderStats RunRender(const RenderJob& job) {
     // Draws frame f. Its claimer (a worker, or the encoder thread taking a frame no worker has)
     // writes its per-frame files; the encoder thread drawing a claimed frame too does not. A
     // claimer without files to write returns nothing for a frame the encoder thread took over.
-    const auto time = [&](int frame) { return static_cast<double>(frame) / job.fps; };
-    const bool files_wanted = !job.svg_dir.empty() || !job.png_dir.empty();
-    // A held picture is drawn once: a frame whose panels' times are the previous frame's is
-    // that frame again, and the encoder gets the previous one once more (unless every frame
-    // writes files of its own)
-    const auto repeats_previous = [&](int f) {
-      return job.format && !files_wanted && f > job.first && f < job.last &&
-             composer.times(time(f)) == composer.times(time(f - 1));
-    };
-
     auto render = [&](Renderer& r, int f, bool claimer) -> std::optional<Finished> {
       if (repeats_previous(f)) return Finished{{}, true};
       DrawList list = composer.frame(time(f));

@@ -160,12 +160,16 @@ PanelTime Composer::PanelTimeOf(int p, const TimelineState& state, double t) con
   // DrawPanel reads the keyframes' clock only for stage b's parameters (a moving stage a shows
   // its final ones), where every track holds before its first key and after its last; and the
   // orbit only through StageCamera, which ignores it for planar stages
-  double first_key = 0, last_key = 0;
-  for (std::size_t i = 0; i < b.tracks.size(); ++i) {
-    first_key = i ? std::min(first_key, b.tracks[i].keys.front().t) : b.tracks[i].keys.front().t;
-    last_key = i ? std::max(last_key, b.tracks[i].keys.back().t) : b.tracks[i].keys.back().t;
+  if (b.tracks.empty()) {
+    time.state.local_t = 0;
+  } else {
+    double first_key = b.tracks[0].keys.front().t, last_key = b.tracks[0].keys.back().t;
+    for (const ParamTrack& track : b.tracks) {
+      first_key = std::min(first_key, track.keys.front().t);
+      last_key = std::max(last_key, track.keys.back().t);
+    }
+    time.state.local_t = std::clamp(state.local_t, first_key, last_key);
   }
-  time.state.local_t = std::clamp(state.local_t, first_key, last_key);
   if (IsSpatial(a.warp->domain()) || IsSpatial(b.warp->domain())) time.orbit = OrbitTime(p, t);
   return time;
 }

@@ -12,8 +12,9 @@
 namespace warpreel {
 
 /// All that a panel's picture takes from the clock at one instant, and nothing more: the
-/// stages and the move between them, the keyframes' clock only when a stage shown has keyframes,
-/// the orbit only when one is 3D, a chart's clock only for a chart. Two instants with equal
+/// stages and the move between them, the keyframes' clock only while stage b has a key ahead or
+/// behind it (clamped to its first and last keys), the orbit only when a stage shown is 3D, a
+/// chart's clock only for a chart. Two instants with equal
 /// PanelTimes in every panel are the same picture (a hold draws one frame many times).
 struct PanelTime {
   TimelineState state;
