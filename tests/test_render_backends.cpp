@@ -345,24 +345,27 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
   CHECK(tiny.bytes() < 200000);
 }
 
-TEST_CASE("the AVX2 and the portable dot blend give the same pixels", "[render]") {
-  // Random dots of many radii and subpixel offsets, rimmed, some across the edges
+TEST_CASE("the AVX-512, the AVX2 and the portable dot blend give the same pixels", "[render]") {
+  // Random dots of many radii and subpixel offsets, rimmed, some across the edges; radii whose
+  // sprites are 4, 8, 12... pixels wide, so the AVX-512 rows end on a full and on a half step
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(0, 1);
   DotBatch batch;
   batch.outline = 0.9f;
-  for (int i = 0; i < 3000; ++i)  // half of them opaque, which the AVX2 blend treats apart
+  for (int i = 0; i < 3000; ++i)  // half of them opaque, which the SIMD blends treat apart
     batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
                           Rgba{u(rng), u(rng), u(rng), i % 2 ? 1 : 0.2f + 0.8f * u(rng)}});
-  Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120), {}}, portable = fast;
+  Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120), {}};
   for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
     fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
-  portable = fast;
+  Image avx2 = fast, portable = fast;
   DotSprites sprites;
   BlitDots(batch, fast, sprites);
-  BlitDots(batch, portable, sprites, /*portable=*/true);
+  BlitDots(batch, avx2, sprites, BlitPath::Avx2);
+  BlitDots(batch, portable, sprites, BlitPath::Portable);
   CHECK(fast.pixels != std::vector<std::uint8_t>(fast.pixels.size(), 0));
   CHECK(fast.pixels == portable.pixels);
+  CHECK(avx2.pixels == portable.pixels);
 }
 
 TEST_CASE("RoundNearest rounds as std::lround", "[render]") {

@@ -24,8 +24,8 @@ struct ChunkColor {
   bool visible = false;
 };
 
-ChunkColor Pack(const Rgba& c) {
-  const std::uint32_t argb = PremultipliedArgb(c), a = argb >> 24;
+ChunkColor Pack(std::uint32_t argb) {
+  const std::uint32_t a = argb >> 24;
   ChunkColor packed;
   for (int i = 0; i < kDotChunk; ++i) std::memcpy(packed.channel + 4 * i, &argb, 4);
   std::fill_n(packed.alpha, kChunkBytes, std::uint8_t(a));
@@ -142,10 +142,67 @@ WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const Chun
   });
 }
 
+// A sprite wholly inside the image, eight pixels (a 512-bit register of 16-bit words) at a time,
+// a row's last four through a mask: half the steps of the AVX2 loop for the small dots of a
+// dense diagram (a 7-pixel sprite's row is one step). The same integers as Over16/OverOpaque16.
+#define WARPREEL_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl")))
+
+WARPREEL_AVX512 inline __m512i Div255x32(__m512i x) {
+  x = _mm512_add_epi16(x, _mm512_set1_epi16(128));
+  return _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+}
+
+WARPREEL_AVX512 inline __m512i Widen32(const std::uint8_t* p, __mmask32 mask) {
+  return _mm512_cvtepu8_epi16(_mm256_maskz_loadu_epi8(mask, p));
+}
+
+template <bool kOpaque>
+WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::uint32_t argb,
+                                      Image& image) {
+  const __m512i fill_s = _mm512_cvtepu8_epi16(_mm256_set1_epi32(static_cast<int>(argb)));
+  const __m512i fill_a = _mm512_set1_epi16(static_cast<short>(argb >> 24));
+  const __m512i ones = _mm512_set1_epi16(255);
+  const bool has_ring = !s.ring.empty();
+  const int steps = (s.pitch + 7) / 8;
+  const __mmask32 last = s.pitch % 8 ? __mmask32(0xffff) : ~__mmask32(0);
+  std::uint8_t* row = image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0;
+  for (int sy = 0; sy < s.size; ++sy, row += image.stride)
+    for (int step = 0; step < steps; ++step) {
+      const __mmask32 mask = step + 1 == steps ? last : ~__mmask32(0);
+      std::uint8_t* d = row + 32 * step;
+      const std::size_t at = std::size_t(4) * sy * s.pitch + 32 * step;
+      const __m512i c = Widen32(s.fill.data() + at, mask), dst = Widen32(d, mask);
+      const __m512i keep =
+          kOpaque ? _mm512_sub_epi16(ones, c)
+                  : _mm512_sub_epi16(ones, Div255x32(_mm512_mullo_epi16(c, fill_a)));
+      __m512i px = _mm512_add_epi16(Div255x32(_mm512_mullo_epi16(c, fill_s)),
+                                    Div255x32(_mm512_mullo_epi16(dst, keep)));
+      if (has_ring)
+        px = _mm512_add_epi16(
+            Widen32(s.rim_add.data() + at, mask),
+            Div255x32(_mm512_mullo_epi16(px, Widen32(s.rim_keep.data() + at, mask))));
+      _mm512_mask_cvtepi16_storeu_epi8(d, mask, px);  // values are <= 255
+    }
+}
+
+bool HasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  return has;
+}
+
 void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
               Image& image) {
   (fill.alpha[0] == 255 ? BlitSpriteAvx2<true> : BlitSpriteAvx2<false>)(s, x0, y0, fill, rim,
                                                                         image);
+}
+
+/// Blends s with the AVX-512 loop and returns true if it lies wholly inside the image.
+bool BlitInside(const DotSprite& s, int x0, int y0, std::uint32_t argb, Image& image) {
+  if (!(x0 >= 0 && x0 + s.pitch <= image.width && y0 >= 0 &&
+        y0 + s.size <= image.height))
+    return false;
+  (argb >> 24 == 255 ? BlitInsideAvx512<true> : BlitInsideAvx512<false>)(s, x0, y0, argb, image);
+  return true;
 }
 
 bool HasAvx2() {
@@ -160,6 +217,12 @@ void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const 
 bool HasAvx2() {
   return false;
 }
+bool HasAvx512() {
+  return false;
+}
+bool BlitInside(const DotSprite&, int, int, std::uint32_t, Image&) {
+  return false;
+}
 #endif
 
 /// v in 1/kDotSubpixels px, at least one step (a dot never vanishes by rounding).
@@ -169,10 +232,11 @@ int Quantise(float v) {
 
 }  // namespace
 
-void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool portable) {
-  const bool avx2 = !portable && HasAvx2();
+void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath path) {
+  const bool avx2 = path != BlitPath::Portable && HasAvx2();
+  const bool avx512 = path == BlitPath::Fastest && HasAvx512();
   const bool track = image.damage.known;
-  const ChunkColor rim = Pack(batch.outline_color);
+  const ChunkColor rim = Pack(PremultipliedArgb(batch.outline_color));
   const float outline =
       batch.outline > 0 && rim.visible ? std::min(batch.outline, kMaxDotRadius) : 0;
   const int outline_q = outline > 0 ? Quantise(outline) : 0;
@@ -201,8 +265,8 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool por
     const Dot& dot = batch.dots[i];
     if (i + kAhead < batch.dots.size()) prefetch(batch.dots[i + kAhead]);
     if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) continue;
-    const ChunkColor fill = Pack(dot.color);
-    if (!fill.visible && outline_q == 0) continue;
+    const std::uint32_t argb = PremultipliedArgb(dot.color);
+    if (argb >> 24 == 0 && outline_q == 0) continue;
     const float radius = std::min(dot.radius, kMaxDotRadius);
     // Reject far-away dots in float, before any conversion to int could overflow.
     const float extent = radius + 0.5f * outline + 1;
@@ -216,7 +280,8 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool por
     const int ix = static_cast<int>(qx >> 4), iy = static_cast<int>(qy >> 4);
     const DotSprite& s =
         sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15), rim_argb);
-    (avx2 ? BlitAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, fill, rim, image);
+    if (!(avx512 && BlitInside(s, ix - s.reach, iy - s.reach, argb, image)))
+      (avx2 ? BlitAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, Pack(argb), rim, image);
     if (track)
       image.damage.mark(ix - s.reach, iy - s.reach, ix - s.reach + s.pitch, iy - s.reach + s.size);
   }

@@ -10,7 +10,11 @@ namespace warpreel {
 /// Draws the batch's dots in order over image: each dot's disc, then its rim on top (painted as
 /// an SVG circle's fill and stroke are). Dots partly or wholly outside the image are clipped.
 /// Marks the tiles it draws on in image.damage when that is known.
-/// portable: skip the AVX2 blend (the same pixels, for tests to compare).
-void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, bool portable = false);
+/// path: the fastest code this CPU runs (AVX-512 for dots wholly inside the image, AVX2 for the
+/// rest), or for tests to compare, as it would run without AVX-512 or the portable loops: the
+/// same pixels every way.
+enum class BlitPath { Fastest, Avx2, Portable };
+void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites,
+              BlitPath path = BlitPath::Fastest);
 
 }  // namespace warpreel
