@@ -16,6 +16,7 @@
 #include "render/raster.h"
 #include "render/raster_color.h"
 #include "render/raster_text.h"
+#include "render/stroke_masks.h"
 #include "render/svg.h"
 #include "render/svg_xml.h"
 
@@ -430,4 +431,61 @@ TEST_CASE("lines drawn through coverage masks match Cairo's own stroke", "[rende
     CHECK(inked > 50);
     CHECK(worst <= 1);
   }
+}
+
+TEST_CASE("the AVX-512 and the portable mask blend give the same pixels and damage", "[render]") {
+  // Circles and zigzags of many widths (runs of every length, so every tail of the eight-pixel
+  // steps), opaque and translucent, some across the frame's edges, over random pixels
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0, 1);
+  Image fast{300, 200, 1200, std::vector<std::uint8_t>(1200 * 200), {}};
+  for (std::size_t i = 0; i < fast.pixels.size(); i += 4) {
+    const auto grey = static_cast<std::uint8_t>(rng() % 256);
+    fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = grey, fast.pixels[i + 3] = 255;
+  }
+  fast.damage.reset(300, 200, 0);
+  Image portable = fast;
+  StrokeMasks masks, portable_masks;
+  for (int i = 0; i < 24; ++i) {
+    Polyline line;
+    const float cx = 320 * u(rng) - 10, cy = 220 * u(rng) - 10, r = 5 + 80 * u(rng);
+    const int n = i % 3 == 0 ? 4 : 48;
+    for (int k = 0; k < n; ++k)
+      line.points.push_back({cx + r * std::cos(6.2831853f * k / n + (i % 3 == 0 ? 0 : u(rng))),
+                             cy + r * std::sin(6.2831853f * k / n)});
+    line.closed = i % 2 == 0;
+    line.width = 0.6f + 9 * u(rng);
+    line.color = {u(rng), u(rng), u(rng), i % 4 == 1 ? 1 : 0.1f + 0.9f * u(rng)};
+    line.still = true;
+    CHECK(masks.draw(line, fast));
+    CHECK(portable_masks.draw(line, portable, /*portable=*/true));
+  }
+  CHECK(fast.pixels == portable.pixels);
+  CHECK(fast.damage.tiles == portable.damage.tiles);
+  int touched = 0, undamaged = 0, clean = 0;  // every pixel drawn on lies in a damaged tile
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 300; ++x) {
+      const std::size_t at = std::size_t(y) * 1200 + 4 * x;
+      const bool grey = fast.pixels[at] == fast.pixels[at + 1] &&
+                        fast.pixels[at + 1] == fast.pixels[at + 2] && fast.pixels[at + 3] == 255;
+      const bool dirty = fast.damage.dirty(x / Damage::kTileWidth, y / Damage::kTileHeight);
+      touched += !grey, undamaged += !grey && !dirty, clean += !dirty;
+    }
+  CHECK(touched > 1000);
+  CHECK(undamaged == 0);
+  CHECK(clean > 0);
+
+  // A circle alone leaves the tiles of its middle clean, not its whole box
+  Image one{300, 200, 1200, std::vector<std::uint8_t>(1200 * 200), {}};
+  one.damage.reset(300, 200, 0);
+  Polyline circle;
+  for (int k = 0; k < 64; ++k)
+    circle.points.push_back(
+        {150 + 80 * std::cos(6.2831853f * k / 64), 100 + 80 * std::sin(6.2831853f * k / 64)});
+  circle.closed = true, circle.width = 1.5f, circle.color = {1, 1, 1, 1}, circle.still = true;
+  StrokeMasks alone;
+  CHECK(alone.draw(circle, one));
+  CHECK(one.damage.dirty(230 / Damage::kTileWidth, 100 / Damage::kTileHeight));
+  CHECK_FALSE(one.damage.dirty(150 / Damage::kTileWidth, 100 / Damage::kTileHeight));
+  CHECK_FALSE(one.damage.dirty(75 / Damage::kTileWidth, 24 / Damage::kTileHeight));  // a corner
 }

@@ -9,6 +9,7 @@
 #include <immintrin.h>
 #endif
 
+#include "render/blend_avx512.h"
 #include "render/raster_color.h"
 
 namespace warpreel {
@@ -145,23 +146,11 @@ WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const Chun
 // A sprite wholly inside the image, eight pixels (a 512-bit register of 16-bit words) at a time,
 // a row's last four through a mask: half the steps of the AVX2 loop for the small dots of a
 // dense diagram (a 7-pixel sprite's row is one step). The same integers as Over16/OverOpaque16.
-#define WARPREEL_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl")))
-
-WARPREEL_AVX512 inline __m512i Div255x32(__m512i x) {
-  x = _mm512_add_epi16(x, _mm512_set1_epi16(128));
-  return _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
-}
-
-WARPREEL_AVX512 inline __m512i Widen32(const std::uint8_t* p, __mmask32 mask) {
-  return _mm512_cvtepu8_epi16(_mm256_maskz_loadu_epi8(mask, p));
-}
-
 template <bool kOpaque>
 WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::uint32_t argb,
                                       Image& image) {
-  const __m512i fill_s = _mm512_cvtepu8_epi16(_mm256_set1_epi32(static_cast<int>(argb)));
-  const __m512i fill_a = _mm512_set1_epi16(static_cast<short>(argb >> 24));
-  const __m512i ones = _mm512_set1_epi16(255);
+  namespace v = avx512;
+  const v::Color fill = v::ColorOf(argb);
   const bool has_ring = !s.ring.empty();
   const int steps = (s.pitch + 7) / 8;
   const __mmask32 last = s.pitch % 8 ? __mmask32(0xffff) : ~__mmask32(0);
@@ -171,23 +160,13 @@ WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::u
       const __mmask32 mask = step + 1 == steps ? last : ~__mmask32(0);
       std::uint8_t* d = row + 32 * step;
       const std::size_t at = std::size_t(4) * sy * s.pitch + 32 * step;
-      const __m512i c = Widen32(s.fill.data() + at, mask), dst = Widen32(d, mask);
-      const __m512i keep =
-          kOpaque ? _mm512_sub_epi16(ones, c)
-                  : _mm512_sub_epi16(ones, Div255x32(_mm512_mullo_epi16(c, fill_a)));
-      __m512i px = _mm512_add_epi16(Div255x32(_mm512_mullo_epi16(c, fill_s)),
-                                    Div255x32(_mm512_mullo_epi16(dst, keep)));
-      if (has_ring)
+      __m512i px = v::Over<kOpaque>(v::Widen(d, mask), v::Widen(s.fill.data() + at, mask), fill);
+      if (has_ring)  // the rim from the sprite's tables, as the AVX2 loop blends it
         px = _mm512_add_epi16(
-            Widen32(s.rim_add.data() + at, mask),
-            Div255x32(_mm512_mullo_epi16(px, Widen32(s.rim_keep.data() + at, mask))));
-      _mm512_mask_cvtepi16_storeu_epi8(d, mask, px);  // values are <= 255
+            v::Widen(s.rim_add.data() + at, mask),
+            v::Div255(_mm512_mullo_epi16(px, v::Widen(s.rim_keep.data() + at, mask))));
+      v::Store(d, mask, px);
     }
-}
-
-bool HasAvx512() {
-  static const bool has = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
-  return has;
 }
 
 void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
@@ -198,8 +177,7 @@ void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const 
 
 /// Blends s with the AVX-512 loop and returns true if it lies wholly inside the image.
 bool BlitInside(const DotSprite& s, int x0, int y0, std::uint32_t argb, Image& image) {
-  if (!(x0 >= 0 && x0 + s.pitch <= image.width && y0 >= 0 &&
-        y0 + s.size <= image.height))
+  if (!(x0 >= 0 && x0 + s.pitch <= image.width && y0 >= 0 && y0 + s.size <= image.height))
     return false;
   (argb >> 24 == 255 ? BlitInsideAvx512<true> : BlitInsideAvx512<false>)(s, x0, y0, argb, image);
   return true;
@@ -217,9 +195,6 @@ void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const 
 bool HasAvx2() {
   return false;
 }
-bool HasAvx512() {
-  return false;
-}
 bool BlitInside(const DotSprite&, int, int, std::uint32_t, Image&) {
   return false;
 }
@@ -234,7 +209,11 @@ int Quantise(float v) {
 
 void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath path) {
   const bool avx2 = path != BlitPath::Portable && HasAvx2();
-  const bool avx512 = path == BlitPath::Fastest && HasAvx512();
+#if defined(__x86_64__)
+  const bool avx512 = path == BlitPath::Fastest && avx512::HasAvx512();
+#else
+  const bool avx512 = false;
+#endif
   const bool track = image.damage.known;
   const ChunkColor rim = Pack(PremultipliedArgb(batch.outline_color));
   const float outline =

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "render/blend_avx512.h"
 #include "render/dot_sprites.h"
 #include "render/raster_color.h"
 #include "render/raster_text.h"
@@ -22,6 +23,27 @@ std::uint32_t Bits(float v) {
   std::memcpy(&b, &v, sizeof b);
   return b;
 }
+
+#if defined(__x86_64__)
+/// A run of n pixels of coverage cover blended with colour argb, eight at a time: each coverage
+/// byte is spread over its pixel's four bytes (times 0x01010101 in a 32-bit lane).
+template <bool kOpaque>
+WARPREEL_AVX512 void BlendRunAvx512(std::uint8_t* d, const std::uint8_t* cover, int n,
+                                    std::uint32_t argb) {
+  namespace v = avx512;
+  const v::Color color = v::ColorOf(argb);
+  for (int x = 0; x < n; x += 8) {
+    const int left = std::min(8, n - x);
+    const __mmask8 pixels = static_cast<__mmask8>((1u << left) - 1);
+    const __mmask32 bytes = static_cast<__mmask32>((std::uint64_t(1) << (4 * left)) - 1);
+    const __m256i spread =
+        _mm256_mullo_epi32(_mm256_cvtepu8_epi32(_mm_maskz_loadu_epi8(pixels, cover + x)),
+                           _mm256_set1_epi32(0x01010101));
+    std::uint8_t* p = d + 4 * x;
+    v::Store(p, bytes, v::Over<kOpaque>(v::Widen(p, bytes), _mm512_cvtepu8_epi16(spread), color));
+  }
+}
+#endif
 
 std::uint64_t HashShape(const Polyline& line) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -48,6 +70,32 @@ PixelBox StrokeReach(const Polyline& line, int width, int height) {
   };
   return {floor_to(lo.x - pad, width), floor_to(lo.y - pad, height), ceil_to(hi.x + pad, width),
           ceil_to(hi.y + pad, height)};
+}
+
+std::vector<PixelBox> StrokeMasks::Touched(const Mask& m) {
+  constexpr int kBand = Damage::kTileHeight, kColumn = Damage::kTileWidth;
+  std::vector<PixelBox> boxes, band;
+  const auto flush = [&] {
+    std::sort(band.begin(), band.end(),
+              [](const PixelBox& a, const PixelBox& b) { return a.x0 < b.x0; });
+    for (const PixelBox& box : band)
+      if (!boxes.empty() && boxes.back().y0 == box.y0 &&
+          box.x0 / kColumn <= (boxes.back().x1 - 1) / kColumn) {
+        PixelBox& last = boxes.back();
+        last.x1 = std::max(last.x1, box.x1), last.y1 = std::max(last.y1, box.y1);
+      } else {
+        boxes.push_back(box);
+      }
+    band.clear();
+  };
+  int current = -1;
+  for (const Mask::Run& run : m.runs) {  // in row order
+    const int y = m.y0 + run.y, b = y / kBand;
+    if (b != current) flush(), current = b;
+    band.push_back({m.x0 + run.x0, b * kBand, m.x0 + run.x1, y + 1});
+  }
+  flush();
+  return boxes;
 }
 
 const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& line, const PixelBox& box) {
@@ -91,11 +139,12 @@ const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& line, const 
       m.runs.push_back({y, x0, x});
     }
   }
+  m.touched = Touched(m);
   masks_.push_back(std::move(m));
   return &masks_.back();
 }
 
-bool StrokeMasks::draw(const Polyline& line, Image& image) {
+bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
   const PixelBox box = StrokeReach(line, image.width, image.height);
   if (box.pixels() > kMaxPixels) return false;
   const Mask* m = find_or_build(line, box);
@@ -107,16 +156,28 @@ bool StrokeMasks::draw(const Polyline& line, Image& image) {
   if (a == 0) return true;
   std::uint8_t channel[4];
   std::memcpy(channel, &argb, 4);
+#if defined(__x86_64__)
+  const auto blend = !portable && avx512::HasAvx512()
+                         ? (a == 255 ? BlendRunAvx512<true> : BlendRunAvx512<false>)
+                         : nullptr;
+#else
+  void (*blend)(std::uint8_t*, const std::uint8_t*, int, std::uint32_t) = nullptr;
+#endif
   for (const Mask::Run& run : m->runs) {
     const std::uint8_t* cover = m->coverage.data() + std::size_t(run.y) * m->stride;
     std::uint8_t* row = image.pixels.data() + std::size_t(m->y0 + run.y) * image.stride + 4 * m->x0;
+    if (blend) {
+      blend(row + 4 * run.x0, cover + run.x0, run.x1 - run.x0, argb);
+      continue;
+    }
     for (int x = run.x0; x < run.x1; ++x) {
       const std::uint16_t c = cover[x];
       std::uint8_t* d = row + 4 * x;
       for (int k = 0; k < 4; ++k) d[k] = OverByte(d[k], c, channel[k], a);
     }
   }
-  if (image.damage.known) image.damage.mark(m->x0, m->y0, m->x0 + m->width, m->y0 + m->height);
+  if (image.damage.known)
+    for (const PixelBox& box : m->touched) image.damage.mark(box.x0, box.y0, box.x1, box.y1);
   return true;
 }
 

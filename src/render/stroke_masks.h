@@ -32,8 +32,9 @@ class StrokeMasks {
   static constexpr long kMaxPixels = 1 << 20;
 
   /// Draws line (HasStroke) over image and marks its damage; false when the line is too large
-  /// for a mask (nothing drawn then).
-  bool draw(const Polyline& line, Image& image);
+  /// for a mask (nothing drawn then). portable: blend without AVX-512 (the same pixels, for
+  /// tests to compare).
+  bool draw(const Polyline& line, Image& image, bool portable = false);
   /// Forgets the masks that neither this frame nor the one before used.
   void end_frame();
 
@@ -46,10 +47,15 @@ class StrokeMasks {
     struct Run {
       int y, x0, x1;  ///< a row's columns [x0, x1) of coverage above zero
     };
-    std::vector<Run> runs;   ///< an outline's box is mostly empty: only these are blended
+    std::vector<Run> runs;  ///< an outline's box is mostly empty: only these are blended
+    /// In frame pixels, per row of damage tiles, the spans of runs: all that drawing it touches
+    /// (a circle's corners and middle are not cleared and converted again after it)
+    std::vector<PixelBox> touched;
     std::uint64_t used = 0;  ///< the frame that last drew it
   };
   const Mask* find_or_build(const Polyline& line, const PixelBox& box);
+  /// m's runs as boxes in frame pixels, merged per row of damage tiles where they share a tile.
+  static std::vector<PixelBox> Touched(const Mask& m);
 
   std::vector<Mask> masks_;
   std::uint64_t frame_ = 1;

@@ -1,0 +1,56 @@
+#pragma once
+// Premultiplied "over" (OverByte's integers) on 32 bytes at a time, widened to 16-bit words in
+// one 512-bit register, for the dot blitter and the stroke masks. Callers check HasAvx512()
+// before calling any of these; on other CPUs and compilers they are not compiled.
+#if defined(__x86_64__)
+#include <immintrin.h>
+
+#include <cstdint>
+
+#define WARPREEL_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl")))
+
+namespace warpreel::avx512 {
+
+/// True when this CPU runs the code below.
+inline bool HasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  return has;
+}
+
+/// Div255 on 32 words.
+WARPREEL_AVX512 inline __m512i Div255(__m512i x) {
+  x = _mm512_add_epi16(x, _mm512_set1_epi16(128));
+  return _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+}
+
+/// The bytes of mask widened to words (0 where mask is clear; nothing is read there).
+WARPREEL_AVX512 inline __m512i Widen(const std::uint8_t* p, __mmask32 mask) {
+  return _mm512_cvtepu8_epi16(_mm256_maskz_loadu_epi8(mask, p));
+}
+
+/// A premultiplied ARGB32 word's bytes for eight pixels, and its alpha in every word.
+struct Color {
+  __m512i channel, alpha;
+};
+WARPREEL_AVX512 inline Color ColorOf(std::uint32_t argb) {
+  return {_mm512_cvtepu8_epi16(_mm256_set1_epi32(static_cast<int>(argb))),
+          _mm512_set1_epi16(static_cast<short>(argb >> 24))};
+}
+
+/// OverByte(d, c, s, a) word by word; kOpaque: a = 255, where Div255(c a) is c exactly.
+template <bool kOpaque>
+WARPREEL_AVX512 inline __m512i Over(__m512i d, __m512i c, const Color& s) {
+  const __m512i ones = _mm512_set1_epi16(255);
+  const __m512i keep = kOpaque ? _mm512_sub_epi16(ones, c)
+                               : _mm512_sub_epi16(ones, Div255(_mm512_mullo_epi16(c, s.alpha)));
+  return _mm512_add_epi16(Div255(_mm512_mullo_epi16(c, s.channel)),
+                          Div255(_mm512_mullo_epi16(d, keep)));
+}
+
+/// Stores the words (each <= 255) as the bytes of mask.
+WARPREEL_AVX512 inline void Store(std::uint8_t* p, __mmask32 mask, __m512i words) {
+  _mm512_mask_cvtepi16_storeu_epi8(p, mask, words);
+}
+
+}  // namespace warpreel::avx512
+#endif
