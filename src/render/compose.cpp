@@ -242,20 +242,26 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const std::vector<Vec3>& xb = state.a == state.b ? xa : samples(state.b, b, pb, live_b);
   int n = points.size();
   const CameraFrame frame = camera.Frame();
-  std::vector<Vec3> world(n);
+  // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
+  // zeroes 400 kB to overwrite it
+  thread_local std::vector<Vec3> world;
   // Back to front: by depth, then by id; the pairs sort without reaching into other arrays
-  std::vector<std::pair<double, int>> order(n);
+  thread_local std::vector<std::pair<double, int>> order;
+  world.resize(n), order.resize(n);
+  const Embedding embed_a(a, pa), embed_b(b, pb);
+  const Domain domain_a = embed_a.domain(), domain_b = embed_b.domain();
+  bool sorted = true;  // as the ids ascend, the pairs are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
-    Vec3 wa = EmbedInWorld(a, pa, xa[i]);
-    world[i] = state.a == state.b ? wa
-                                  : Morph(a.warp->domain(), wa, b.warp->domain(),
-                                          EmbedInWorld(b, pb, xb[i]), state.s);
-    const double depth = frame.Depth(world[i]);
+    Vec3 wa = embed_a(xa[i]);
+    world[i] = state.a == state.b ? wa : Morph(domain_a, wa, domain_b, embed_b(xb[i]), state.s);
+    double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
-    order[i] = {std::isnan(depth) ? -std::numeric_limits<double>::infinity() : depth, i};
+    if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
+    sorted = sorted && !(i > 0 && depth < order[i - 1].first);
+    order[i] = {depth, i};
   }
   // Planar stages seen from above have one depth: the id order is already sorted
-  if (!std::is_sorted(order.begin(), order.end())) std::sort(order.begin(), order.end());
+  if (!sorted) std::sort(order.begin(), order.end());
 
   double base =
       view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);

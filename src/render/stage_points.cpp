@@ -2,7 +2,8 @@
 
 namespace warpreel {
 
-std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points) {
+std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params,
+                              const PointSet& points) {
   std::vector<Vec3> out(static_cast<std::size_t>(points.size()));
   const Warp& warp = *stage.warp;
   if (stage.precision == Precision::Float) {
@@ -15,7 +16,8 @@ std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, cons
       out[i] = Vec3(warp.sample(std::span<const float>(uf, 4), params));
     }
   } else {
-    for (int i = 0; i < points.size(); ++i) out[i] = warp.sample(std::span<const double>(points.point(i), 4), params);
+    for (int i = 0; i < points.size(); ++i)
+      out[i] = warp.sample(std::span<const double>(points.point(i), 4), params);
   }
   return out;
 }
@@ -24,31 +26,27 @@ bool IsSpatial(Domain d) {
   return d == Domain::Hemisphere || d == Domain::Sphere || d == Domain::Cube || d == Domain::Space;
 }
 
+Embedding::Embedding(const Stage& stage, const WarpParams& params) : domain_(stage.warp->domain()) {
+  if (domain_ != Domain::Triangle) return;
+  Vec3 lo = glm::min(params.p, glm::min(params.q, params.r));
+  Vec3 hi = glm::max(params.p, glm::max(params.q, params.r));
+  centre_ = (lo + hi) / 2.0;
+  double half = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 2;
+  scale_ = half > 0 ? half : 1.0;
+}
+
 Vec3 EmbedInWorld(const Stage& stage, const WarpParams& params, const Vec3& x) {
-  constexpr double kStandardUnits = 2.5;
-  switch (stage.warp->domain()) {
-    case Domain::Square: return {2 * x.x - 1, 2 * x.y - 1, 0};
-    case Domain::Cube: return 2.0 * x - 1.0;
-    case Domain::Strip: return {2 * x.x - 1, 2 * x.y / (2 * kStandardUnits) - 1, 0};
-    case Domain::Plane: return {x.x / kStandardUnits, x.y / kStandardUnits, 0};
-    case Domain::Space: return x / kStandardUnits;
-    case Domain::Triangle: {
-      Vec3 lo = glm::min(params.p, glm::min(params.q, params.r));
-      Vec3 hi = glm::max(params.p, glm::max(params.q, params.r));
-      Vec3 centre = (lo + hi) / 2.0;
-      double half = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 2;
-      return (x - centre) / (half > 0 ? half : 1.0);
-    }
-    default: return x;
-  }
+  return Embedding(stage, params)(x);
 }
 
 StageCache::StageCache(const Scene& scene) : scene_(&scene) {
-  points_ = scene.pattern == Pattern::Explicit ? ExplicitPoints(scene.explicit_u, scene.dimension)
-                                               : GeneratePoints(scene.pattern, scene.count, scene.dimension, scene.seed);
+  points_ = scene.pattern == Pattern::Explicit
+                ? ExplicitPoints(scene.explicit_u, scene.dimension)
+                : GeneratePoints(scene.pattern, scene.count, scene.dimension, scene.seed);
   for (const Panel& panel : scene.panels) {
     entries_.emplace_back();
-    for (std::size_t k = 0; k < panel.stages.size(); ++k) entries_.back().push_back(std::make_unique<Entry>());
+    for (std::size_t k = 0; k < panel.stages.size(); ++k)
+      entries_.back().push_back(std::make_unique<Entry>());
   }
 }
 
@@ -59,20 +57,6 @@ const std::vector<Vec3>& StageCache::samples(int p, int k) const {
     e.samples = SampleStage(stage, stage.params, points_);
   });
   return e.samples;
-}
-
-}  // namespace warpreel
-
-namespace warpreel {
-
-Vec3 Morph(Domain a, const Vec3& wa, Domain b, const Vec3& wb, double s) {
-  Vec3 p = wa + (wb - wa) * s;
-  auto spherical = [](Domain d) { return d == Domain::Hemisphere || d == Domain::Sphere; };
-  if (spherical(a) && spherical(b)) {
-    double len = glm::length(p);
-    if (len > 1e-6) return p / len;
-  }
-  return p;
 }
 
 }  // namespace warpreel

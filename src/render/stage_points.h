@@ -17,6 +17,38 @@ std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, cons
 /// vertices; unbounded domains are shrunk so about 2.5 standard units fit the unit box.
 Vec3 EmbedInWorld(const Stage& stage, const WarpParams& params, const Vec3& x);
 
+/// EmbedInWorld of one stage with one set of parameters, worked out once for many points (the
+/// same numbers: a triangle's box, the domain, without a virtual call per point).
+class Embedding {
+ public:
+  Embedding(const Stage& stage, const WarpParams& params);
+  Domain domain() const { return domain_; }
+  Vec3 operator()(const Vec3& x) const {
+    constexpr double kStandardUnits = 2.5;
+    switch (domain_) {
+      case Domain::Square:
+        return {2 * x.x - 1, 2 * x.y - 1, 0};
+      case Domain::Cube:
+        return 2.0 * x - 1.0;
+      case Domain::Strip:
+        return {2 * x.x - 1, 2 * x.y / (2 * kStandardUnits) - 1, 0};
+      case Domain::Plane:
+        return {x.x / kStandardUnits, x.y / kStandardUnits, 0};
+      case Domain::Space:
+        return x / kStandardUnits;
+      case Domain::Triangle:
+        return (x - centre_) / scale_;
+      default:
+        return x;
+    }
+  }
+
+ private:
+  Domain domain_;
+  Vec3 centre_{0, 0, 0};
+  double scale_ = 1;
+};
+
 /// True for stages drawn in 3D (hemisphere, sphere, cube, R^3), false for planar ones.
 bool IsSpatial(Domain d);
 
@@ -46,6 +78,14 @@ namespace warpreel {
 
 /// A point's world position between stage a (s = 0) and stage b (s = 1): along the sphere
 /// between two spherical stages (so it never cuts through the inside), straight otherwise.
-Vec3 Morph(Domain a, const Vec3& wa, Domain b, const Vec3& wb, double s);
+inline Vec3 Morph(Domain a, const Vec3& wa, Domain b, const Vec3& wb, double s) {
+  Vec3 p = wa + (wb - wa) * s;
+  auto spherical = [](Domain d) { return d == Domain::Hemisphere || d == Domain::Sphere; };
+  if (spherical(a) && spherical(b)) {
+    double len = glm::length(p);
+    if (len > 1e-6) return p / len;
+  }
+  return p;
+}
 
 }  // namespace warpreel
