@@ -28,6 +28,17 @@ WARPREEL_AVX512 inline __m512i Widen(const std::uint8_t* p, __mmask32 mask) {
   return _mm512_cvtepu8_epi16(_mm256_maskz_loadu_epi8(mask, p));
 }
 
+/// 32 bytes widened to words.
+WARPREEL_AVX512 inline __m512i Widen32(const std::uint8_t* p) {
+  return _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+}
+
+/// 16 bytes widened to words, and 16 zero words above them.
+WARPREEL_AVX512 inline __m512i Widen16(const std::uint8_t* p) {
+  return _mm512_cvtepu8_epi16(
+      _mm256_zextsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+}
+
 /// A premultiplied ARGB32 word's bytes for eight pixels, and its alpha in every word.
 struct Color {
   __m512i channel, alpha;

@@ -152,21 +152,28 @@ WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::u
   namespace v = avx512;
   const v::Color fill = v::ColorOf(argb);
   const bool has_ring = !s.ring.empty();
-  const int steps = (s.pitch + 7) / 8;
-  const __mmask32 last = s.pitch % 8 ? __mmask32(0xffff) : ~__mmask32(0);
+  const int full = s.pitch / 8;
+  const bool half = s.pitch % 8 != 0;
+  const auto blend = [&](__m512i dst, std::size_t at) WARPREEL_AVX512 {
+    __m512i px = v::Over<kOpaque>(dst, v::Widen32(s.fill.data() + at), fill);
+    if (has_ring)  // the rim from the sprite's tables, as the AVX2 loop blends it
+      px = _mm512_add_epi16(v::Widen32(s.rim_add.data() + at),
+                            v::Div255(_mm512_mullo_epi16(px, v::Widen32(s.rim_keep.data() + at))));
+    return _mm512_maskz_cvtepi16_epi8(~__mmask32(0), px);
+  };
   std::uint8_t* row = image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0;
-  for (int sy = 0; sy < s.size; ++sy, row += image.stride)
-    for (int step = 0; step < steps; ++step) {
-      const __mmask32 mask = step + 1 == steps ? last : ~__mmask32(0);
+  for (int sy = 0; sy < s.size; ++sy, row += image.stride) {
+    const std::size_t at = std::size_t(4) * sy * s.pitch;
+    for (int step = 0; step < full; ++step) {
       std::uint8_t* d = row + 32 * step;
-      const std::size_t at = std::size_t(4) * sy * s.pitch + 32 * step;
-      __m512i px = v::Over<kOpaque>(v::Widen(d, mask), v::Widen(s.fill.data() + at, mask), fill);
-      if (has_ring)  // the rim from the sprite's tables, as the AVX2 loop blends it
-        px = _mm512_add_epi16(
-            v::Widen(s.rim_add.data() + at, mask),
-            v::Div255(_mm512_mullo_epi16(px, v::Widen(s.rim_keep.data() + at, mask))));
-      v::Store(d, mask, px);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d), blend(v::Widen32(d), at + 32 * step));
     }
+    if (half) {
+      std::uint8_t* d = row + 32 * full;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(d),
+                       _mm256_castsi256_si128(blend(v::Widen16(d), at + 32 * full)));
+    }
+  }
 }
 
 void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
