@@ -130,24 +130,28 @@ TEST_CASE("white, black and greys land on the limited-range code values", "[enco
   }
 }
 
-TEST_CASE("the AVX2 and the portable 4:2:0 conversion give the same bytes", "[encode][yuv]") {
+TEST_CASE("the AVX-512, AVX2 and portable 4:2:0 conversions give the same bytes", "[encode][yuv]") {
   if (!YuvHasSimd()) WARN("this CPU has no AVX2: both paths are the portable one");
-  // Widths around the vector steps (32 luma, 8 column sums, 8 chroma samples), random pixels
-  // with any alpha, and the test picture's flat areas and edges
-  for (auto [w, h] :
-       {std::pair{2, 2}, std::pair{30, 6}, std::pair{32, 4}, std::pair{34, 8}, std::pair{48, 10},
-        std::pair{66, 2}, std::pair{1920, 24}, std::pair{854, 14}}) {
+  // Widths around the vector steps (64 and 32 luma, 8 column sums, 8 chroma samples), random
+  // pixels with any alpha, and the test picture's flat areas and edges
+  for (auto [w, h] : {std::pair{2, 2}, std::pair{30, 6}, std::pair{32, 4}, std::pair{34, 8},
+                      std::pair{48, 10}, std::pair{66, 2}, std::pair{96, 4}, std::pair{130, 6},
+                      std::pair{1920, 24}, std::pair{854, 14}}) {
     INFO(w << "x" << h);
     Picture pic = TestPicture(w, h);
     Pcg32 rng(static_cast<std::uint64_t>(w * 131 + h));
     for (std::size_t i = 0; i < pic.argb.size(); i += 3) pic.argb[i] = rng.NextU32();
-    Planes fast(w, h, w / 2, h / 2), portable(w, h, w / 2, h / 2);
+    Planes fast(w, h, w / 2, h / 2), avx2(w, h, w / 2, h / 2), portable(w, h, w / 2, h / 2);
     std::vector<std::uint32_t> scratch;
     const auto* data = reinterpret_cast<const std::uint8_t*>(pic.argb.data());
     ArgbToYuv420(data, 4 * w, w, h, fast.view, scratch, YuvPath::Fastest);
+    ArgbToYuv420(data, 4 * w, w, h, avx2.view, scratch, YuvPath::Avx2);
     ArgbToYuv420(data, 4 * w, w, h, portable.view, scratch, YuvPath::Portable);
     CHECK(fast.y == portable.y);
     CHECK(fast.u == portable.u);
     CHECK(fast.v == portable.v);
+    CHECK(avx2.y == portable.y);
+    CHECK(avx2.u == portable.u);
+    CHECK(avx2.v == portable.v);
   }
 }

@@ -176,6 +176,72 @@ WARPREEL_AVX2 int RowPairAvx2(const std::uint32_t* const rows[4], int width, std
   return x;
 }
 
+// The same integers on 16 pixels a register: 64 columns a step
+#define WARPREEL_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl")))
+
+WARPREEL_AVX512 inline __m512i Pair16x16(std::int32_t lo, std::int32_t hi) {
+  return _mm512_set1_epi32(static_cast<std::int32_t>((static_cast<std::uint32_t>(hi) << 16) |
+                                                     (static_cast<std::uint32_t>(lo) & 0xffff)));
+}
+
+// (shifts and the permute are the zero-masked forms with every lane kept: GCC 12 warns of the
+// plain forms' undefined pass-through operand)
+constexpr __mmask16 kAll = 0xffff;
+
+WARPREEL_AVX512 int RowPairAvx512(const std::uint32_t* const rows[4], int width, std::uint8_t* y0,
+                                  std::uint8_t* y1, const ColumnSums& sums) {
+  const __m512i blue_red = Pair16x16(kYb, kYr), green = Pair16x16(kYg, 0);
+  const __m512i offset = _mm512_set1_epi32(kLumaOffset);
+  const __m512i mask = _mm512_set1_epi32(static_cast<std::int32_t>(kLowBytes));
+  // packs work within 128-bit lanes: dword k*4+q of the packed bytes holds quarter q's lane k
+  const __m512i order = _mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
+  const auto luma = [&](__m512i br, __m512i ga) WARPREEL_AVX512 {
+    const __m512i sum =
+        _mm512_add_epi32(_mm512_madd_epi16(br, blue_red), _mm512_madd_epi16(ga, green));
+    return _mm512_maskz_srai_epi32(kAll, _mm512_add_epi32(sum, offset), kShift);
+  };
+  int x = 0;
+  for (; x + 64 <= width; x += 64) {
+    __m512i out[2][4];
+#pragma GCC unroll 4
+    for (int q = 0; q < 4; ++q) {  // 16 pixels at a time
+      const int at = x + 16 * q;
+      __m512i br[4], ga[4];
+#pragma GCC unroll 4
+      for (int r = 0; r < 4; ++r) {
+        const __m512i p = _mm512_loadu_si512(rows[r] + at);
+        br[r] = _mm512_and_si512(p, mask);
+        ga[r] = _mm512_and_si512(_mm512_maskz_srli_epi32(kAll, p, 8), mask);
+      }
+      out[0][q] = luma(br[1], ga[1]);
+      out[1][q] = luma(br[2], ga[2]);
+      const __m512i mid_br = _mm512_add_epi32(br[1], br[2]),
+                    mid_ga = _mm512_add_epi32(ga[1], ga[2]);
+      _mm512_storeu_si512(
+          sums.br + at,
+          _mm512_add_epi32(_mm512_add_epi32(br[0], br[3]),
+                           _mm512_add_epi32(mid_br, _mm512_add_epi32(mid_br, mid_br))));
+      _mm512_storeu_si512(
+          sums.ga + at,
+          _mm512_add_epi32(_mm512_add_epi32(ga[0], ga[3]),
+                           _mm512_add_epi32(mid_ga, _mm512_add_epi32(mid_ga, mid_ga))));
+    }
+    std::uint8_t* rows_out[2] = {y0, y1};
+#pragma GCC unroll 2
+    for (int r = 0; r < 2; ++r) {
+      const __m512i bytes = _mm512_packus_epi16(_mm512_packs_epi32(out[r][0], out[r][1]),
+                                                _mm512_packs_epi32(out[r][2], out[r][3]));
+      _mm512_storeu_si512(rows_out[r] + x, _mm512_maskz_permutexvar_epi32(kAll, order, bytes));
+    }
+  }
+  return x;
+}
+
+bool CpuHasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  return has;
+}
+
 struct ChromaCoefficients {
   __m256i cb_br, cb_g, cr_br, cr_g, offset;
 };
@@ -227,6 +293,9 @@ bool CpuHasAvx2() {
 }
 #else
 bool CpuHasAvx2() {
+  return false;
+}
+bool CpuHasAvx512() {
   return false;
 }
 #endif
@@ -288,7 +357,8 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
   scratch.resize(static_cast<std::size_t>(2) * (width + 2));
   const ColumnSums sums{scratch.data(), scratch.data() + width + 2};
   const ColumnSums interior{sums.br + 1, sums.ga + 1};
-  const bool simd = path == YuvPath::Fastest && CpuHasAvx2();
+  const bool simd = path != YuvPath::Portable && CpuHasAvx2();
+  const bool avx512 = simd && path == YuvPath::Fastest && CpuHasAvx512();
   // What the conversion of a clean tile's pixels gives: a sample whose filter reads only
   // background pixels sums 32 of them (weights 1 3 3 1 down, 1 2 1 across)
   const std::uint32_t background = damage ? damage->background : 0;
@@ -316,8 +386,16 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
       if (simd) {
         const std::uint32_t* shifted[4] = {rows[0] + from, rows[1] + from, rows[2] + from,
                                            rows[3] + from};
-        done += RowPairAvx2(shifted, to - from, y0 + from, y1 + from,
-                            {interior.br + from, interior.ga + from});
+        const ColumnSums at{interior.br + from, interior.ga + from};
+        if (avx512) {
+          const int wide = RowPairAvx512(shifted, to - from, y0 + from, y1 + from, at);
+          done += wide;
+          for (const std::uint32_t*& row : shifted) row += wide;
+          done += RowPairAvx2(shifted, to - done, y0 + done, y1 + done,
+                              {interior.br + done, interior.ga + done});
+        } else {
+          done += RowPairAvx2(shifted, to - from, y0 + from, y1 + from, at);
+        }
       }
 #endif
       RowPair(rows, done, to, y0, y1, interior);

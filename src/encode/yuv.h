@@ -20,9 +20,10 @@ struct YuvPlanes {
   int linesize[3] = {0, 0, 0};
 };
 
-/// Which code computes the conversion: the fastest this CPU runs (AVX2 where it has it), or the
-/// portable loops. Both give the same bytes; tests compare them.
-enum class YuvPath { Fastest, Portable };
+/// Which code computes the conversion: the fastest this CPU runs (AVX-512 and AVX2 where it has
+/// them), the AVX2 code alone (as a CPU without AVX-512 runs it), or the portable loops. All give
+/// the same bytes; tests compare them.
+enum class YuvPath { Fastest, Avx2, Portable };
 
 /// width and height even. scratch is reused between calls (one per thread). With damage known
 /// for this size, only the pixels near its dirty tiles are converted, and the rest gets the
