@@ -369,6 +369,32 @@ TEST_CASE("the AVX-512, the AVX2 and the portable dot blend give the same pixels
   CHECK(avx2.pixels == portable.pixels);
 }
 
+TEST_CASE("PremultipliedArgbFast is PremultipliedArgb", "[render]") {
+  // Out of range, NaN, infinities, signed zeros, the floats around each half step of 255 c,
+  // and random colours
+  std::vector<float> special = {0.0f,   -0.0f,  1.0f,          -1.0f,    2.0f,      1e30f,
+                                -1e30f, 1e-30f, std::nanf(""), INFINITY, -INFINITY, 0.99999994f};
+  for (int k = 0; k < 255; ++k) {
+    const float half = (k + 0.5f) / 255.0f;
+    special.push_back(half);
+    special.push_back(std::nextafter(half, 0.0f));
+    special.push_back(std::nextafter(half, 1.0f));
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.1f, 1.1f);
+  int differ = 0, n = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const auto pick = [&](int k) {
+      return (i + k) % 3 == 0 ? special[rng() % special.size()] : u(rng);
+    };
+    const Rgba c{pick(0), pick(1), pick(2), i % 5 == 0 ? 1.0f : pick(3)};
+    differ += PremultipliedArgbFast(c) != PremultipliedArgb(c);
+    ++n;
+  }
+  CHECK(n == 200000);
+  CHECK(differ == 0);
+}
+
 TEST_CASE("RoundNearest rounds as std::lround", "[render]") {
   // Halves away from zero, the float just below a half, and random floats up to 1e9
   for (float v : {0.0f, -0.0f, 0.5f, 1.5f, 2.5f, -0.5f, -2.5f, 0.49999997f, -0.49999997f,

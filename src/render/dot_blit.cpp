@@ -251,7 +251,7 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
     const Dot& dot = batch.dots[i];
     if (i + kAhead < batch.dots.size()) prefetch(batch.dots[i + kAhead]);
     if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) continue;
-    const std::uint32_t argb = PremultipliedArgb(dot.color);
+    const std::uint32_t argb = PremultipliedArgbFast(dot.color);
     if (argb >> 24 == 0 && outline_q == 0) continue;
     const float radius = std::min(dot.radius, kMaxDotRadius);
     // Reject far-away dots in float, before any conversion to int could overflow.

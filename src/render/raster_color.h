@@ -5,6 +5,10 @@
 #include <cmath>
 #include <cstdint>
 
+#if defined(__x86_64__)
+#include <emmintrin.h>
+#endif
+
 #include "render/drawlist.h"
 
 namespace warpreel {
@@ -38,6 +42,28 @@ inline std::uint32_t PremultipliedArgb(const Rgba& c) {
     return std::uint32_t(Div255(std::uint16_t(ColorByte(v) * a)));
   };
   return (a << 24) | (premultiplied(c.r) << 16) | (premultiplied(c.g) << 8) | premultiplied(c.b);
+}
+
+/// PremultipliedArgb, the four ColorBytes in SSE2 (baseline on x86-64): the same float products,
+/// clamped as ColorByte clamps (max with 0 first, which turns NaN into 0), rounded through
+/// double as RoundNearest rounds them. The dot blitter converts a colour per dot.
+inline std::uint32_t PremultipliedArgbFast(const Rgba& c) {
+#if defined(__x86_64__)
+  static_assert(sizeof(Rgba) == 4 * sizeof(float));
+  __m128 v = _mm_mul_ps(_mm_loadu_ps(&c.r), _mm_set1_ps(255.0f));
+  v = _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(255.0f));
+  const __m128d half = _mm_set1_pd(0.5);
+  const __m128i rg = _mm_cvttpd_epi32(_mm_add_pd(_mm_cvtps_pd(v), half));
+  const __m128i ba = _mm_cvttpd_epi32(_mm_add_pd(_mm_cvtps_pd(_mm_movehl_ps(v, v)), half));
+  const std::uint32_t a = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(ba, 4)));
+  const auto premultiplied = [a](__m128i x) {
+    return std::uint32_t(Div255(std::uint16_t(std::uint32_t(_mm_cvtsi128_si32(x)) * a)));
+  };
+  return (a << 24) | (premultiplied(rg) << 16) | (premultiplied(_mm_srli_si128(rg, 4)) << 8) |
+         premultiplied(ba);
+#else
+  return PremultipliedArgb(c);
+#endif
 }
 
 /// Premultiplied "over" of one byte: source channel s with alpha a at coverage c onto d. The
