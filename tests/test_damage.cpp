@@ -37,21 +37,47 @@ struct Yuv {
   friend bool operator==(const Yuv&, const Yuv&) = default;
 };
 
-Yuv Convert(const Image& im, YuvPath path, const Damage* damage) {
-  Yuv out{std::vector<std::uint8_t>(std::size_t(im.width) * im.height),
-          std::vector<std::uint8_t>(std::size_t(im.width / 2) * (im.height / 2)),
-          std::vector<std::uint8_t>(std::size_t(im.width / 2) * (im.height / 2))};
+/// Converts im into out (resized to fit: its bytes are kept when it already fits), trusting
+/// previous for what out holds.
+void ConvertInto(const Image& im, YuvPath path, const Damage* damage, Yuv& out,
+                 const Damage* previous = nullptr) {
+  out.y.resize(std::size_t(im.width) * im.height);
+  out.u.resize(std::size_t(im.width / 2) * (im.height / 2));
+  out.v.resize(out.u.size());
   YuvPlanes planes;
   planes.data[0] = out.y.data(), planes.data[1] = out.u.data(), planes.data[2] = out.v.data();
   planes.linesize[0] = im.width, planes.linesize[1] = planes.linesize[2] = im.width / 2;
   std::vector<std::uint32_t> scratch;
-  ArgbToYuv420(im.pixels.data(), im.stride, im.width, im.height, planes, scratch, path, damage);
+  ArgbToYuv420(im.pixels.data(), im.stride, im.width, im.height, planes, scratch, path, damage,
+               previous);
+}
+
+Yuv Convert(const Image& im, YuvPath path, const Damage* damage) {
+  Yuv out;
+  ConvertInto(im, path, damage, out);
   return out;
 }
+
+/// A YUV buffer converted into frame after frame, as the encoder's reused buffers are, with the
+/// record of the damage that last wrote it.
+struct ReusedYuv {
+  Yuv yuv;
+  Damage history;  // not known: a fresh buffer
+
+  /// Converts im over what the buffer holds; a new size starts a fresh buffer.
+  const Yuv& convert(const Image& im, YuvPath path) {
+    if (history.known && (history.width != im.width || history.height != im.height))
+      yuv = {}, history = {};
+    ConvertInto(im, path, &im.damage, yuv, &history);
+    history = im.damage;
+    return yuv;
+  }
+};
 
 /// Draws the lists in order on one rasterizer and checks each frame against a fresh one.
 void CheckSequence(const std::vector<DrawList>& lists) {
   Rasterizer reused;
+  ReusedYuv fast, portable;
   for (std::size_t i = 0; i < lists.size(); ++i) {
     INFO("frame " << i << " of " << lists.size());
     const Image& image = reused.draw(lists[i]);
@@ -63,6 +89,8 @@ void CheckSequence(const std::vector<DrawList>& lists) {
     const Yuv all = Convert(whole, YuvPath::Portable, nullptr);
     CHECK(Convert(image, YuvPath::Fastest, &image.damage) == all);
     CHECK(Convert(image, YuvPath::Portable, &image.damage) == all);
+    CHECK(fast.convert(image, YuvPath::Fastest) == all);
+    CHECK(portable.convert(image, YuvPath::Portable) == all);
   }
 }
 
@@ -151,6 +179,37 @@ TEST_CASE("converting only the dirty tiles gives the bytes of converting the who
       CHECK(Convert(im, YuvPath::Fastest, &im.damage) == all);
       CHECK(Convert(im, YuvPath::Portable, &im.damage) == all);
     }
+}
+
+TEST_CASE("a buffer converted into again is left as it is only where it holds the background",
+          "[encode][yuv]") {
+  // Frames of random dirty tiles in turn into one buffer: sparse after dense, dense after
+  // sparse, all clean, and a frame with no damage (converted whole) in between
+  for (auto [w, h] : {std::pair{1920, 48}, std::pair{854, 30}, std::pair{100, 18}}) {
+    ReusedYuv reused;
+    int k = 0;
+    for (double density : {0.6, 0.03, 0.2, 1.0, 0.0, 0.5, 0.05, 0.05}) {
+      INFO(w << "x" << h << ", frame " << k << " at density " << density);
+      Image im = RandomTiles(w, h, density, static_cast<std::uint32_t>(w + 31 * k++));
+      if (k == 6) im.damage.known = false;
+      const Yuv all = Convert(im, YuvPath::Portable, nullptr);
+      CHECK(reused.convert(im, YuvPath::Fastest) == all);
+    }
+  }
+  // A previous frame on another background, or of another size, is no claim about the buffer
+  Image dark = RandomTiles(96, 16, 0.1, 1), light = dark;
+  for (std::size_t i = 0; i < light.pixels.size(); ++i)
+    if (i % 4 != 3) light.pixels[i] ^= 0x3f;  // B, G, R
+  light.damage.background ^= 0x003f3f3f;
+  Yuv out;
+  ConvertInto(dark, YuvPath::Fastest, &dark.damage, out);
+  ConvertInto(light, YuvPath::Fastest, &light.damage, out, &dark.damage);
+  CHECK(out == Convert(light, YuvPath::Portable, nullptr));
+  Damage other = light.damage;
+  other.reset(64, 16, light.damage.background);
+  ConvertInto(dark, YuvPath::Fastest, &dark.damage, out);
+  ConvertInto(light, YuvPath::Fastest, &light.damage, out, &other);
+  CHECK(out == Convert(light, YuvPath::Portable, nullptr));
 }
 
 TEST_CASE("a damage that does not fit the frame is ignored, not trusted", "[encode][yuv]") {

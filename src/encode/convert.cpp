@@ -39,15 +39,22 @@ class YuvConverter final : public FrameConverter {
     // of two encodes in one process, depending on the working directory (the heap's layout),
     // with the same input bytes and zeroed padding; cause not found. These are page-aligned
     // mappings, zero outside the rows for good, and the tests of identical bytes hold.
-    av::FramePtr out = av::AllocFrame(width_, height_, format_, /*reuse=*/true);
+    // A reused buffer's history is the damage of the frame last converted into it: where that
+    // left the background's codes and this frame is background too, nothing is written again.
+    Damage* history = nullptr;
+    av::FramePtr out = av::AllocFrame(width_, height_, format_, /*reuse=*/true, &history);
     YuvPlanes planes;
     for (int k = 0; k < 3; ++k)
       planes.data[k] = out->data[k], planes.linesize[k] = out->linesize[k];
-    if (format_ == AV_PIX_FMT_YUV420P)
+    previous_ = *history;
+    history->known = false;  // until the conversion below has finished
+    if (format_ == AV_PIX_FMT_YUV420P) {
       ArgbToYuv420(frame.data, frame.stride, width_, height_, planes, scratch_, YuvPath::Fastest,
-                   frame.damage);
-    else
+                   frame.damage, &previous_);
+      if (frame.damage) *history = *frame.damage;
+    } else {
       ArgbToYuv444(frame.data, frame.stride, width_, height_, planes);
+    }
     return MakePreparedFrame(std::move(out));
   }
 
@@ -55,6 +62,7 @@ class YuvConverter final : public FrameConverter {
   int width_, height_;
   AVPixelFormat format_;
   std::vector<std::uint32_t> scratch_;
+  Damage previous_;  // a copy: its tiles' storage is reused from frame to frame
 };
 
 class RgbConverter final : public FrameConverter {

@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <memory>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -33,6 +34,14 @@ int Check(int err, std::string_view what) {
 
 namespace {
 
+/// A frame buffer: its mapping and the record its writer keeps of what it holds.
+struct Mapping {
+  std::uint8_t* data = nullptr;
+  std::size_t bytes = 0;
+  bool reuse = false;
+  std::unique_ptr<Damage> history = std::make_unique<Damage>();  // not known: a fresh mapping
+};
+
 /// Frame buffers, each a mapping of its own, and the ones the encoder has dropped kept for reuse
 /// (up to kKeep per size). Our converters rewrite every byte of a frame's rows and nothing writes
 /// past them, so a reused buffer holds exactly the bytes of a fresh, zeroed mapping: the padding
@@ -44,53 +53,49 @@ class FrameBuffers {
     return *buffers;
   }
 
-  std::uint8_t* take(std::size_t bytes, bool reuse) {
+  std::unique_ptr<Mapping> take(std::size_t bytes, bool reuse) {
     if (reuse) {
       std::lock_guard lock(mutex_);
       for (auto it = kept_.begin(); it != kept_.end(); ++it)
-        if (it->second == bytes) {
-          std::uint8_t* data = it->first;
+        if ((*it)->bytes == bytes) {
+          std::unique_ptr<Mapping> mapping = std::move(*it);
           kept_.erase(it);
-          return data;
+          return mapping;
         }
     }
     void* data = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (data == MAP_FAILED) throw EncodeError("out of memory allocating a video frame");
-    return static_cast<std::uint8_t*>(data);
+    auto mapping = std::make_unique<Mapping>();
+    mapping->data = static_cast<std::uint8_t*>(data), mapping->bytes = bytes;
+    mapping->reuse = reuse;
+    return mapping;
   }
 
-  void give(std::uint8_t* data, std::size_t bytes, bool reuse) {
-    if (reuse) {
+  void give(std::unique_ptr<Mapping> mapping) {
+    if (mapping->reuse) {
       std::lock_guard lock(mutex_);
       if (kept_.size() < kKeep) {
-        kept_.emplace_back(data, bytes);
+        kept_.push_back(std::move(mapping));
         return;
       }
     }
-    munmap(data, bytes);
+    munmap(mapping->data, mapping->bytes);
   }
 
  private:
   // Enough for the frames a render has in flight at once, so that none waits on a fresh mapping
   static constexpr std::size_t kKeep = 12;
   std::mutex mutex_;
-  std::vector<std::pair<std::uint8_t*, std::size_t>> kept_;
+  std::vector<std::unique_ptr<Mapping>> kept_;
 };
 
-struct Mapping {
-  std::size_t bytes;
-  bool reuse;
-};
-
-void Release(void* opaque, std::uint8_t* data) {
-  const auto* mapping = static_cast<Mapping*>(opaque);
-  FrameBuffers::Instance().give(data, mapping->bytes, mapping->reuse);
-  delete mapping;
+void Release(void* opaque, std::uint8_t*) {
+  FrameBuffers::Instance().give(std::unique_ptr<Mapping>(static_cast<Mapping*>(opaque)));
 }
 
 }  // namespace
 
-FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse) {
+FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse, Damage** history) {
   FramePtr frame(av_frame_alloc());
   if (!frame) throw EncodeError("out of memory allocating a video frame");
   frame->width = width;
@@ -104,13 +109,15 @@ FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse) {
   const int size =
       Check(av_image_get_buffer_size(format, width, height, kAlign), "sizing a video frame");
   const std::size_t bytes = std::size_t(size) + 4096;  // slack past the last row for SIMD reads
-  std::uint8_t* data = FrameBuffers::Instance().take(bytes, reuse);
-  auto* mapping = new Mapping{bytes, reuse};
-  frame->buf[0] = av_buffer_create(data, size, Release, mapping, 0);
+  std::unique_ptr<Mapping> mapping = FrameBuffers::Instance().take(bytes, reuse);
+  std::uint8_t* data = mapping->data;
+  if (history) *history = mapping->history.get();
+  frame->buf[0] = av_buffer_create(data, size, Release, mapping.get(), 0);
   if (!frame->buf[0]) {
-    Release(mapping, data);
+    FrameBuffers::Instance().give(std::move(mapping));
     throw EncodeError("out of memory allocating a video frame");
   }
+  mapping.release();  // the buffer owns it now, and gives it back in Release
   Check(av_image_fill_arrays(frame->data, frame->linesize, data, format, width, height, kAlign),
         "laying out a video frame");
   return frame;

@@ -14,6 +14,7 @@ extern "C" {
 #include <string_view>
 
 #include "encode/encoder.h"
+#include "render/damage.h"
 
 namespace warpreel::av {
 
@@ -56,8 +57,11 @@ int Check(int err, std::string_view what);
 
 /// A frame with its own buffer of the given size and format, zeroed where nothing has written.
 /// reuse: the buffer may be one an earlier frame of this size dropped, for a caller that
-/// rewrites every byte of every row (and nothing past them) each time.
-FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse = false);
+/// rewrites every byte of every row (and nothing past them) each time. history (with reuse):
+/// set to the buffer's own record of what its last writer left in it, which travels with the
+/// buffer from frame to frame and which that caller keeps true; not known for a fresh buffer.
+FramePtr AllocFrame(int width, int height, AVPixelFormat format, bool reuse = false,
+                    Damage** history = nullptr);
 
 /// A packet, or throws.
 PacketPtr AllocPacket();

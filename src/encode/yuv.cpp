@@ -329,30 +329,64 @@ static_assert(Damage::kTileWidth % kRunMargin == 0 && Damage::kTileHeight % 2 ==
 
 /// The runs of row pair j (rows 2j and 2j + 1, whose chroma also reads rows 2j - 1 and 2j + 2):
 /// the dirty tiles of those rows, merged where their margins would meet. Without damage, the
-/// whole row.
-void DirtyRuns(const Damage* damage, int j, int width, int height, std::vector<Run>& runs) {
-  runs.clear();
-  if (!damage) {
-    runs.push_back({0, width});
-    return;
+/// whole row. Worked out once for each span of tile rows: consecutive row pairs mostly read
+/// the same ones, and scanning a frame's tiles once per row pair cost a quarter of converting it.
+class DirtyRuns {
+ public:
+  DirtyRuns(const Damage* damage, int width, int height)
+      : damage_(damage), width_(width), height_(height) {
+    if (!damage) runs_.push_back({0, width});
   }
-  const int top = std::max(0, 2 * j - 1) / Damage::kTileHeight;
-  const int bottom = std::min(height - 1, 2 * j + 2) / Damage::kTileHeight;
-  damage->ForEachRun(top, bottom, [&](int c0, int c1) {
-    const Run run{c0 * Damage::kTileWidth, std::min(width, c1 * Damage::kTileWidth)};
-    if (!runs.empty() && run.begin - runs.back().end <= 2 * kRunMargin)
-      runs.back().end = run.end;
-    else
-      runs.push_back(run);
-  });
-}
+
+  const std::vector<Run>& of(int j) {
+    if (!damage_) return runs_;
+    const int top = std::max(0, 2 * j - 1) / Damage::kTileHeight;
+    const int bottom = std::min(height_ - 1, 2 * j + 2) / Damage::kTileHeight;
+    if (top == top_ && bottom == bottom_) return runs_;
+    top_ = top, bottom_ = bottom;
+    const int columns = damage_->columns;
+    dirty_.assign(damage_->tiles.begin() + std::size_t(top) * columns,
+                  damage_->tiles.begin() + std::size_t(top + 1) * columns);
+    for (int r = top + 1; r <= bottom; ++r)
+      for (int c = 0; c < columns; ++c) dirty_[c] |= damage_->tiles[std::size_t(r) * columns + c];
+    runs_.clear();
+    for (int c = 0; c < columns;) {
+      if (!dirty_[c]) {
+        ++c;
+        continue;
+      }
+      int end = c + 1;
+      while (end < columns && dirty_[end]) ++end;
+      const Run run{c * Damage::kTileWidth, std::min(width_, end * Damage::kTileWidth)};
+      if (!runs_.empty() && run.begin - runs_.back().end <= 2 * kRunMargin)
+        runs_.back().end = run.end;
+      else
+        runs_.push_back(run);
+      c = end;
+    }
+    return runs_;
+  }
+
+ private:
+  const Damage* damage_;
+  int width_, height_;
+  int top_ = -1, bottom_ = -1;
+  std::vector<std::uint8_t> dirty_;  // the tile rows' columns, any dirty
+  std::vector<Run> runs_;
+};
 
 }  // namespace
 
 void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
-                  std::vector<std::uint32_t>& scratch, YuvPath path, const Damage* damage) {
+                  std::vector<std::uint32_t>& scratch, YuvPath path, const Damage* damage,
+                  const Damage* previous) {
   if (damage && !(damage->known && damage->width == width && damage->height == height))
     damage = nullptr;  // no claim about these pixels: convert them all
+  // The background's codes are where out already holds them, unless the last frame's background
+  // differed
+  if (previous && !(damage && previous->known && previous->width == width &&
+                    previous->height == height && previous->background == damage->background))
+    previous = nullptr;
   // Column sums for columns -1 .. width
   scratch.resize(static_cast<std::size_t>(2) * (width + 2));
   const ColumnSums sums{scratch.data(), scratch.data() + width + 2};
@@ -365,7 +399,7 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
   const std::uint8_t luma_bg = Luma(background);
   std::uint8_t cb_bg, cr_bg;
   Chroma(32 * BlueRed(background), 32 * GreenAlpha(background), cb_bg, cr_bg);
-  std::vector<Run> runs;
+  DirtyRuns dirty(damage, width, height), dirty_before(previous, width, height);
   // One pass down the picture, two rows at a time, while the four rows chroma reads are in cache
   for (int j = 0; j < height / 2; ++j) {
     const std::uint32_t* rows[4];
@@ -374,13 +408,29 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
     std::uint8_t* y1 = PlaneRow(out, 0, 2 * j + 1);
     std::uint8_t* cb = PlaneRow(out, 1, j);
     std::uint8_t* cr = PlaneRow(out, 2, j);
-    DirtyRuns(damage, j, width, height, runs);
+    const std::vector<Run>& runs = dirty.of(j);
+    const std::vector<Run>& before = dirty_before.of(j);
+    // Background codes for luma columns [a, b) or chroma samples, only where the previous frame's
+    // runs wrote (elsewhere they are there already)
+    const auto fill = [&](std::uint8_t* row, int a, int b, std::uint8_t code, bool luma) {
+      if (!previous) {
+        std::memset(row + a, code, std::max(0, b - a));
+        return;
+      }
+      for (const Run& run : before) {
+        const int from = luma ? std::max(0, run.begin - kRunMargin) : run.begin / 2;
+        const int to =
+            luma ? std::min(width, run.end + kRunMargin) : std::min(width / 2, run.end / 2 + 1);
+        const int lo = std::max(a, from), hi = std::min(b, to);
+        if (lo < hi) std::memset(row + lo, code, hi - lo);
+      }
+    };
     int luma_done = 0, chroma_done = 0;  // columns and samples written so far
     for (const Run& run : runs) {
       const int from = std::max(0, run.begin - kRunMargin),
                 to = std::min(width, run.end + kRunMargin);
-      std::memset(y0 + luma_done, luma_bg, from - luma_done);
-      std::memset(y1 + luma_done, luma_bg, from - luma_done);
+      fill(y0, luma_done, from, luma_bg, true);
+      fill(y1, luma_done, from, luma_bg, true);
       int done = from;
 #ifdef WARPREEL_YUV_AVX2
       if (simd) {
@@ -406,8 +456,8 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
       // Sample i filters columns 2i - 1 .. 2i + 1: the run's columns reach samples
       // begin / 2 .. end / 2, and their filters the columns begin - 1 .. end + 1, in the margin
       const int first = run.begin / 2, last = std::min(width / 2, run.end / 2 + 1);
-      std::memset(cb + chroma_done, cb_bg, first - chroma_done);
-      std::memset(cr + chroma_done, cr_bg, first - chroma_done);
+      fill(cb, chroma_done, first, cb_bg, false);
+      fill(cr, chroma_done, first, cr_bg, false);
       int chroma = first;
 #ifdef WARPREEL_YUV_AVX2
       if (simd)
@@ -417,10 +467,10 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
       ChromaRow(sums, chroma, last, cb, cr);
       chroma_done = last;
     }
-    std::memset(y0 + luma_done, luma_bg, width - luma_done);
-    std::memset(y1 + luma_done, luma_bg, width - luma_done);
-    std::memset(cb + chroma_done, cb_bg, width / 2 - chroma_done);
-    std::memset(cr + chroma_done, cr_bg, width / 2 - chroma_done);
+    fill(y0, luma_done, width, luma_bg, true);
+    fill(y1, luma_done, width, luma_bg, true);
+    fill(cb, chroma_done, width / 2, cb_bg, false);
+    fill(cr, chroma_done, width / 2, cr_bg, false);
   }
 }
 

@@ -28,9 +28,12 @@ enum class YuvPath { Fastest, Avx2, Portable };
 /// width and height even. scratch is reused between calls (one per thread). With damage known
 /// for this size, only the pixels near its dirty tiles are converted, and the rest gets the
 /// background's code values: the same bytes, as long as the clean tiles hold the background.
+/// previous: the damage of the frame this function last converted into out, with the same size
+/// and planes (a reused buffer), or null; where neither it nor damage marks a tile, out already
+/// holds the background's codes and is left as it is.
 void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, const YuvPlanes& out,
                   std::vector<std::uint32_t>& scratch, YuvPath path = YuvPath::Fastest,
-                  const Damage* damage = nullptr);
+                  const Damage* damage = nullptr, const Damage* previous = nullptr);
 
 /// Full-resolution chroma, no filtering.
 void ArgbToYuv444(const std::uint8_t* argb, int stride, int width, int height,
