@@ -43,10 +43,14 @@ struct Finished {
 };
 
 // How long the encoder thread waits for a worker's frame before drawing it itself: a few times
-// what a frame costs in CPU, so only a worker that is not getting the CPU loses its frame.
-std::chrono::nanoseconds Patience(std::int64_t frame_cpu_ns) {
+// what a frame costs in CPU, so only a worker that is not getting the CPU loses its frame. For
+// the render's first frame, the longest: it also loads fonts and builds sprites, and drawing it on
+// the encoder thread as well cost a third surface (+10 MB at 1080p, a peak of 159 MB instead of
+// 149 MB in some renders) while the encoder had nothing else to do.
+std::chrono::nanoseconds Patience(std::int64_t frame_cpu_ns, bool first_frame) {
+  constexpr std::int64_t kLongest = 200'000'000;
   return std::chrono::nanoseconds(
-      std::clamp<std::int64_t>(8 * frame_cpu_ns, 10'000'000, 200'000'000));
+      first_frame ? kLongest : std::clamp<std::int64_t>(8 * frame_cpu_ns, 10'000'000, kLongest));
 }
 
 /// CPU time the calling thread has used, ns.
@@ -219,7 +223,7 @@ RenderStats RunRender(const RenderJob& job) {
         enum class Draw { No, Claimed, Taken } draw = Draw::No;
         {
           std::unique_lock lock(mutex);
-          auto deadline = waiting_since + Patience(frame_cpu_ns);
+          auto deadline = waiting_since + Patience(frame_cpu_ns, next_write == job.first);
           ready.wait_until(
               lock,
               std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)),
