@@ -14,7 +14,9 @@
 # commands that are compared with each other run in turn, round after round (after one round of
 # warm-up), so that a machine whose speed drifts from minute to minute slows all of them alike;
 # hyperfine runs each command's runs in a block, which turned the same ratio into 0.96 in one run
-# and 1.41 in another.
+# and 1.41 in another. Beside each ratio of means, the median of the rounds' own ratios: one round
+# in a slow stretch (on this VM a process's first touches of memory sometimes cost 2 s more)
+# moves a mean of 5 by up to 10%, the median hardly.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -53,6 +55,16 @@ stat_of() { awk -F, -v name="$2" '$1 == name { printf "%.3f %.3f", $2, $3 }' "$1
 # peak resident memory (MB) of one run: GNU time's %M is the largest of the process and its children
 peak_of() { /usr/bin/time -f '%M' -o "$work/mem" "$@" > /dev/null 2>&1 && awk '{ printf "%.0f", $1 / 1024 }' "$work/mem"; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
+# median over the rounds of CSV of A's time / B's time in the same round: a round that hit a slow
+# stretch of the machine (both commands slower, or one of them far slower) moves it less than it
+# moves the ratio of the means
+round_ratio() {
+  awk -v a="$2" -v b="$3" '$1 == a { for (i = 2; i <= NF; ++i) x[i] = $i; n = NF }
+    $1 == b { for (i = 2; i <= NF; ++i) y[i] = $i }
+    END { m = 0; for (i = 2; i <= n; ++i) r[++m] = x[i] / y[i]
+      for (i = 1; i <= m; ++i) for (j = i + 1; j <= m; ++j) if (r[j] < r[i]) { t = r[i]; r[i] = r[j]; r[j] = t }
+      printf "%.2f", (m % 2 ? r[(m + 1) / 2] : (r[m / 2] + r[m / 2 + 1]) / 2) }' "$1.rounds"
+}
 rows=()
 dots_rows=()
 
@@ -72,10 +84,11 @@ interleaved() {
       ((round == 0)) || times[${names[$i]}]+="$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }') "
     done
   done
-  for i in "${!names[@]}"; do echo "${names[$i]} ${times[${names[$i]}]}"; done | awk '{
+  for i in "${!names[@]}"; do echo "${names[$i]} ${times[${names[$i]}]}"; done > "$csv.rounds"
+  awk '{
     n = NF - 1; s = 0; for (i = 2; i <= NF; ++i) s += $i; m = s / n
     v = 0; for (i = 2; i <= NF; ++i) v += ($i - m) ^ 2
-    printf "%s,%.4f,%.4f\n", $1, m, (n > 1 ? sqrt(v / (n - 1)) : 0) }' > "$csv"
+    printf "%s,%.4f,%.4f\n", $1, m, (n > 1 ? sqrt(v / (n - 1)) : 0) }' "$csv.rounds" > "$csv"
   awk -F, '{ printf "  %-12s %.3f ± %.3f s\n", $1 ":", $2, $3 }' "$csv"
 }
 row() { rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "$@")"); }
@@ -116,6 +129,8 @@ if [[ $QUICK != 1 ]]; then
     r=$(ratio "$a" "$b")
     dots_rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "10k dots 1080p60 4 s, $preset / floor" "${a}s" "${b}s" \
       "$r" "≤ 1.10" "$(awk -v r="$r" 'BEGIN { print (r <= 1.10 ? "yes" : "NO") }')")")
+    dots_rows+=("$(printf '%-44s %10s %10s %8s' "  median of the rounds' ratios" "" "" \
+      "$(round_ratio "$work/dots_$preset.csv" warpreel floor)")")
   done
   rm -f "$work/dots.y4m"
 fi
@@ -171,6 +186,7 @@ if [[ $QUICK != 1 ]]; then
   read -r f1080 _ <<< "${floor[final]}"
   r=$(ratio "$o1080" "$f1080")
   row "reference 1080p60 / ffmpeg floor" "${o1080}s" "${f1080}s" "$r" "≤ 1.10" "$(met "$r" 1.10)"
+  row "  median of the rounds' ratios" "" "" "$(round_ratio "$work/ref_final.csv" warpreel floor)" "" ""
   row "peak memory 1080p60, medium: 4 s | 40 s" "${mem4}MB" "${mem40}MB" "$(ratio "$mem40" "$mem4")" \
     "≤ 150 MB, ±10%" "$(met "$mem40" 150)"
   row "peak memory 1080p60, ultrafast: 4 s | 40 s" "${mem4u}MB" "${mem40u}MB" "$(ratio "$mem40u" "$mem4u")" \
