@@ -143,6 +143,15 @@ WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const Chun
   });
 }
 
+// (function objects rather than lambdas: a captureless lambda's conversion to a function pointer
+// would return a 512-bit vector under the default ABI, which GCC warns of)
+struct Widen32Bytes {
+  WARPREEL_AVX512 __m512i operator()(const std::uint8_t* p) const { return avx512::Widen32(p); }
+};
+struct Widen16Bytes {
+  WARPREEL_AVX512 __m512i operator()(const std::uint8_t* p) const { return avx512::Widen16(p); }
+};
+
 // A sprite wholly inside the image, eight pixels (a 512-bit register of 16-bit words) at a time,
 // a row's last four through a mask: half the steps of the AVX2 loop for the small dots of a
 // dense diagram (a 7-pixel sprite's row is one step). The same integers as Over16/OverOpaque16.
@@ -154,24 +163,28 @@ WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::u
   const bool has_ring = !s.ring.empty();
   const int full = s.pitch / 8;
   const bool half = s.pitch % 8 != 0;
-  const auto blend = [&](__m512i dst, std::size_t at) WARPREEL_AVX512 {
-    __m512i px = v::Over<kOpaque>(dst, v::Widen32(s.fill.data() + at), fill);
+  // A step of 32 bytes, or the row's last 16 through widen16: the sprite's planes are read no
+  // further than the row's pitch (the last row's end is the end of the plane)
+  const auto blend = [&](std::uint8_t* d, std::size_t at, auto widen) WARPREEL_AVX512 {
+    __m512i px = v::Over<kOpaque>(widen(d), widen(s.fill.data() + at), fill);
     if (has_ring)  // the rim from the sprite's tables, as the AVX2 loop blends it
-      px = _mm512_add_epi16(v::Widen32(s.rim_add.data() + at),
-                            v::Div255(_mm512_mullo_epi16(px, v::Widen32(s.rim_keep.data() + at))));
+      px = _mm512_add_epi16(widen(s.rim_add.data() + at),
+                            v::Div255(_mm512_mullo_epi16(px, widen(s.rim_keep.data() + at))));
     return _mm512_maskz_cvtepi16_epi8(~__mmask32(0), px);
   };
+  const Widen32Bytes widen32;
+  const Widen16Bytes widen16;
   std::uint8_t* row = image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0;
   for (int sy = 0; sy < s.size; ++sy, row += image.stride) {
     const std::size_t at = std::size_t(4) * sy * s.pitch;
     for (int step = 0; step < full; ++step) {
       std::uint8_t* d = row + 32 * step;
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d), blend(v::Widen32(d), at + 32 * step));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d), blend(d, at + 32 * step, widen32));
     }
     if (half) {
       std::uint8_t* d = row + 32 * full;
       _mm_storeu_si128(reinterpret_cast<__m128i*>(d),
-                       _mm256_castsi256_si128(blend(v::Widen16(d), at + 32 * full)));
+                       _mm256_castsi256_si128(blend(d, at + 32 * full, widen16)));
     }
   }
 }
