@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cstring>
 
-#if defined(__x86_64__) || defined(__i386__)
+#if defined(__x86_64__)
 #include <immintrin.h>
 #define WARPREEL_YUV_AVX2 1
 #endif
+
+#include "render/blend_avx512.h"
 
 namespace warpreel {
 namespace {
@@ -176,8 +178,8 @@ WARPREEL_AVX2 int RowPairAvx2(const std::uint32_t* const rows[4], int width, std
   return x;
 }
 
-// The same integers on 16 pixels a register: 64 columns a step
-#define WARPREEL_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl")))
+// The same integers on 16 pixels a register: 64 columns a step (WARPREEL_AVX512 and HasAvx512
+// from render/blend_avx512.h)
 
 WARPREEL_AVX512 inline __m512i Pair16x16(std::int32_t lo, std::int32_t hi) {
   return _mm512_set1_epi32(static_cast<std::int32_t>((static_cast<std::uint32_t>(hi) << 16) |
@@ -237,11 +239,6 @@ WARPREEL_AVX512 int RowPairAvx512(const std::uint32_t* const rows[4], int width,
   return x;
 }
 
-bool CpuHasAvx512() {
-  static const bool has = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
-  return has;
-}
-
 struct ChromaCoefficients {
   __m256i cb_br, cb_g, cr_br, cr_g, offset;
 };
@@ -293,9 +290,6 @@ bool CpuHasAvx2() {
 }
 #else
 bool CpuHasAvx2() {
-  return false;
-}
-bool CpuHasAvx512() {
   return false;
 }
 #endif
@@ -392,7 +386,9 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
   const ColumnSums sums{scratch.data(), scratch.data() + width + 2};
   const ColumnSums interior{sums.br + 1, sums.ga + 1};
   const bool simd = path != YuvPath::Portable && CpuHasAvx2();
-  const bool avx512 = simd && path == YuvPath::Fastest && CpuHasAvx512();
+#ifdef WARPREEL_YUV_AVX2
+  const bool avx512 = simd && path == YuvPath::Fastest && avx512::HasAvx512();
+#endif
   // What the conversion of a clean tile's pixels gives: a sample whose filter reads only
   // background pixels sums 32 of them (weights 1 3 3 1 down, 1 2 1 across)
   const std::uint32_t background = damage ? damage->background : 0;

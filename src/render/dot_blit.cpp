@@ -153,8 +153,11 @@ struct Widen16Bytes {
 };
 
 // A sprite wholly inside the image, eight pixels (a 512-bit register of 16-bit words) at a time,
-// a row's last four through a mask: half the steps of the AVX2 loop for the small dots of a
+// a row's last four as a half step: half the steps of the AVX2 loop for the small dots of a
 // dense diagram (a 7-pixel sprite's row is one step). The same integers as Over16/OverOpaque16.
+// Plain loads and stores, not masked ones: those were slower after the previous dot's stores to
+// the same pixels. (The pack is the zero-masked form with every lane kept: GCC 12 warns of the
+// plain form's undefined pass-through operand.)
 template <bool kOpaque>
 WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::uint32_t argb,
                                       Image& image) {

@@ -55,8 +55,8 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
   if (alpha <= 0.004f) return;
   Rgba c = Faded(kGuide, 0.55f * alpha), faint = Faded(kGuide, 0.22f * alpha);
   float w = 1.6f * px;
-  auto embed = [&](Vec3 x) { return EmbedInWorld(stage, params, x); };
-  switch (stage.warp->domain()) {
+  const Embedding embed(stage, params);
+  switch (embed.domain()) {
     case Domain::Square:
       AddPath({{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, camera, c, w, true, list);
       break;
@@ -110,6 +110,7 @@ void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const 
   constexpr int kSteps = 96;
   constexpr double kEdge = 1e-3;  // keeps unbounded warps finite at u = 0 and 1
   Rgba color = Faded(kGuide, 0.30f);
+  const Embedding embed_a(a, pa), embed_b(b, pb);
   for (int axis = 0; axis < 2; ++axis)
     for (int j = 0; j <= resolution; ++j) {
       std::vector<Vec3> world;
@@ -117,9 +118,9 @@ void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const 
         double fixed = std::clamp(static_cast<double>(j) / resolution, kEdge, 1 - kEdge);
         double moving = std::clamp(static_cast<double>(i) / kSteps, kEdge, 1 - kEdge);
         double u[4] = {axis == 0 ? fixed : moving, axis == 0 ? moving : fixed, 0.5, 0.5};
-        Vec3 wa = EmbedInWorld(a, pa, a.warp->sample(std::span<const double>(u, 4), pa));
-        Vec3 wb = EmbedInWorld(b, pb, b.warp->sample(std::span<const double>(u, 4), pb));
-        world.push_back(Morph(a.warp->domain(), wa, b.warp->domain(), wb, s));
+        Vec3 wa = embed_a(a.warp->sample(std::span<const double>(u, 4), pa));
+        Vec3 wb = embed_b(b.warp->sample(std::span<const double>(u, 4), pb));
+        world.push_back(Morph(embed_a.domain(), wa, embed_b.domain(), wb, s));
       }
       AddPath(world, camera, color, 1.0f * px, false, list);
     }

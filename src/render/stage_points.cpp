@@ -35,10 +35,6 @@ Embedding::Embedding(const Stage& stage, const WarpParams& params) : domain_(sta
   scale_ = half > 0 ? half : 1.0;
 }
 
-Vec3 EmbedInWorld(const Stage& stage, const WarpParams& params, const Vec3& x) {
-  return Embedding(stage, params)(x);
-}
-
 StageCache::StageCache(const Scene& scene) : scene_(&scene) {
   points_ = scene.pattern == Pattern::Explicit
                 ? ExplicitPoints(scene.explicit_u, scene.dimension)

@@ -13,12 +13,10 @@ namespace warpreel {
 /// The samples of one stage with the given parameters, in the warp's domain.
 std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points);
 
-/// Domain coordinates to world coordinates for drawing. Triangles are centred and scaled by their
-/// vertices; unbounded domains are shrunk so about 2.5 standard units fit the unit box.
-Vec3 EmbedInWorld(const Stage& stage, const WarpParams& params, const Vec3& x);
-
-/// EmbedInWorld of one stage with one set of parameters, worked out once for many points (the
-/// same numbers: a triangle's box, the domain, without a virtual call per point).
+/// Domain coordinates to world coordinates for drawing, for one stage with one set of parameters
+/// (worked out once for many points: a triangle's box, the domain). Triangles are centred and
+/// scaled by their vertices; unbounded domains are shrunk so about 2.5 standard units fit the
+/// unit box.
 class Embedding {
  public:
   Embedding(const Stage& stage, const WarpParams& params);
