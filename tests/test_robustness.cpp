@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 
+#include "app/huge_pages.h"
 #include "cli.h"
 
 using namespace warpreel::test;
@@ -529,6 +530,34 @@ TEST_CASE("the temporary of a run killed outright is removed by the next run", "
   for (const auto& e : fs::directory_iterator(dir.path)) {
     INFO(e.path());
     CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  }
+}
+
+TEST_CASE("warpreel and what it starts run without transparent huge pages", "[robust]") {
+  // The kernel says so in /proc/PID/status since Linux 5.0; an older one cannot be checked
+  if (warpreel::HugePagesEnabled() < 0) {
+    WARN("this kernel's /proc/self/status has no THP_enabled line");
+    return;
+  }
+  SECTION("a render, seen from outside while it runs") {
+    TempDir dir("thp");
+    pid_t pid = Spawn({"render", "cosine_hemisphere", "--quality", "preview", "--set",
+                       "stage.3.hold=20", "--quiet", "-o", (dir.path / "out.mp4").string()},
+                      dir.path / "log.txt");
+    REQUIRE(pid > 0);
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (TemporarySize(dir.path) < 4096 && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const std::string status = ReadFile("/proc/" + std::to_string(pid) + "/status");
+    ::kill(pid, SIGTERM);
+    CHECK(WaitFor(pid, 60) == 1);  // interrupted: its message, no output
+    CHECK_THAT(status, Catch::Contains("THP_enabled:\t0"));
+  }
+  SECTION("the function main calls, and a process this one starts") {
+    CHECK(warpreel::TurnOffHugePages());
+    CHECK(warpreel::HugePagesEnabled() == 0);
+    CommandResult child = RunShell("grep THP_enabled /proc/self/status");
+    CHECK_THAT(child.output, Catch::Contains("THP_enabled:\t0"));
   }
 }
 

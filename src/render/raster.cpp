@@ -1,7 +1,5 @@
 #include "render/raster.h"
 
-#include <sys/mman.h>
-
 #include <cairo.h>
 #include <fmt/format.h>
 
@@ -37,15 +35,6 @@ constexpr int kMaxSide = 16384;
 
 bool Finite(Vec2f p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
-}
-
-/// Asks the kernel to back the 2 MB-aligned interior of a fresh buffer with huge pages.
-void AdviseHugePages(void* data, std::size_t bytes) {
-  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-  std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (end > begin)
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint only
 }
 
 /// A Cairo image surface over image's own pixels (no copy).
@@ -118,13 +107,8 @@ struct Rasterizer::Impl {
     image.width = width;
     image.height = height;
     image.stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, width);
-    // A 1080p frame is 8 MB: asking for huge pages before it is first touched turns ~2000 page
-    // faults (costly in a VM) into a handful, about 10 ms of a still's 100
-    const std::size_t bytes = std::size_t(image.stride) * height;
-    image.pixels = {};
-    image.pixels.reserve(bytes);
-    AdviseHugePages(image.pixels.data(), bytes);
-    image.pixels.resize(bytes, 0);
+    image.pixels = {};  // the old frame's pixels go before the new ones are taken
+    image.pixels.resize(std::size_t(image.stride) * height, 0);
     surface = SurfaceOver(image);
     cr.reset(cairo_create(surface.get()));
   }
