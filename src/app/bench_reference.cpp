@@ -80,7 +80,11 @@ std::optional<Table> ReferenceTable(const Context& context) {
                   context.quick ? "--quick measures 480p15 only." : ""),
       "Manim CE is not installable here (not in Debian, no PyPI access): its rows are the issue's "
       "numbers, reported, "
-      "not measured here."};
+      "not measured here.",
+      "Every process here runs with transparent huge pages off, as warpreel does (it turns them off "
+      "for itself and the processes it starts): where a VM's host takes free memory back, a huge "
+      "page's first touch costs up to 20 times a small page's, and ffmpeg as installed (x264 asks "
+      "for huge pages) is slower for it than x264's own work; tests/bench/compare.sh measures both."};
   if (!ffmpeg) table.notes.push_back("ffmpeg not found: no floor row.");
   if (python.empty())
     table.notes.push_back("python3 with matplotlib and numpy not found: no matplotlib row.");

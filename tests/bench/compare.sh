@@ -15,8 +15,12 @@
 # warm-up), so that a machine whose speed drifts from minute to minute slows all of them alike;
 # hyperfine runs each command's runs in a block, which turned the same ratio into 0.96 in one run
 # and 1.41 in another. Beside each ratio of means, the median of the rounds' own ratios: one round
-# in a slow stretch (on this VM a process's first touches of memory sometimes cost 2 s more)
-# moves a mean of 5 by up to 10%, the median hardly.
+# in a slow stretch of the machine moves a mean of 5 by up to 10%, the median hardly.
+# The floor and matplotlib run as warpreel does, with transparent huge pages off (warpreel turns
+# them off for itself, src/app/huge_pages.cpp): on a VM whose host takes free memory back, a huge
+# page's first touch costs up to 20 times a small page's, and x264 asks for huge pages, so ffmpeg
+# as installed pays seconds in one round and nothing in the next, by what ran before it. It is
+# measured too, for the reference scene ("ffmpeg, THP on"), as a user would see it.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -43,9 +47,29 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 x264=(-c:v libx264 -crf 23 -preset medium -pix_fmt yuv420p)
 
+# thp-off CMD...: CMD with transparent huge pages off (prctl PR_SET_THP_DISABLE = 41, inherited
+# by its children), by perl's syscall: ~2 ms of start-up more than CMD alone
+case $(uname -m) in
+  x86_64) prctl=157 ;;
+  aarch64 | riscv64 | loongarch64) prctl=167 ;;
+  *) prctl="" ;;
+esac
+off=()
+if [[ -n $prctl ]] && command -v perl > /dev/null; then
+  cat > "$work/thp-off" << EOF
+#!/usr/bin/env perl
+syscall($prctl, 41, 1, 0, 0, 0) == 0 or die "thp-off: prctl: \$!\n";
+exec { \$ARGV[0] } @ARGV or die "thp-off: \$ARGV[0]: \$!\n";
+EOF
+  chmod +x "$work/thp-off"
+  "$work/thp-off" true && off=("$work/thp-off")
+fi
+
 echo "compare.sh  $(date '+%Y-%m-%d %H:%M:%S %Z')"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), $(nproc) cores"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "transparent huge pages: $(cat /sys/kernel/mm/transparent_hugepage/enabled 2> /dev/null || echo unknown);" \
+  "floor and matplotlib: ${off:+off, as for warpreel}${off:-as installed (no way to turn them off here)}"
 echo "tools: $("$W" --version), $(ffmpeg -version | head -1 | cut -d' ' -f1-3), $(hyperfine --version)," \
   "matplotlib ${PY:+$($PY -c 'import matplotlib; print(matplotlib.__version__)')}${PY:-not installed}"
 echo
@@ -96,22 +120,26 @@ row() { rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "$@")"); }
 # 1. The reference scene against the peers ------------------------------------------------------
 sizes=("draft 854x480 15")
 [[ $QUICK == 1 ]] || sizes+=("final 1920x1080 60")
-declare -A ours floor peer mem_ours mem_floor mem_peer
+declare -A ours floor installed peer mem_ours mem_floor mem_peer
 for entry in "${sizes[@]}"; do
   read -r quality size fps <<< "$entry"
   "$W" render "$scene" --quality "$quality" -o "$work/ref_$quality.y4m" --quiet
   commands=(warpreel "$W render $scene --quality $quality -o $work/w.mp4 --quiet"
-            floor "ffmpeg -y -loglevel error -i $work/ref_$quality.y4m ${x264[*]} $work/f.mp4")
-  [[ -n $PY ]] && commands+=(matplotlib "$PY $here/matplotlib_reference.py --size $size --fps $fps -o $work/m.mp4")
+            floor "${off[*]} ffmpeg -y -loglevel error -i $work/ref_$quality.y4m ${x264[*]} $work/f.mp4")
+  [[ -n ${off[*]} ]] &&
+    commands+=(installed "ffmpeg -y -loglevel error -i $work/ref_$quality.y4m ${x264[*]} $work/f.mp4")
+  [[ -n $PY ]] &&
+    commands+=(matplotlib "${off[*]} $PY $here/matplotlib_reference.py --size $size --fps $fps -o $work/m.mp4")
   echo "== reference scene, $size at $fps fps ($RUNS interleaved rounds)"
   interleaved "$work/ref_$quality.csv" "${commands[@]}"
   ours[$quality]=$(stat_of "$work/ref_$quality.csv" warpreel)
   floor[$quality]=$(stat_of "$work/ref_$quality.csv" floor)
+  installed[$quality]=$(stat_of "$work/ref_$quality.csv" installed)
   mem_ours[$quality]=$(peak_of "$W" render "$scene" --quality "$quality" -o "$work/w.mp4" --quiet)
-  mem_floor[$quality]=$(peak_of ffmpeg -y -loglevel error -i "$work/ref_$quality.y4m" "${x264[@]}" "$work/f.mp4")
+  mem_floor[$quality]=$(peak_of "${off[@]}" ffmpeg -y -loglevel error -i "$work/ref_$quality.y4m" "${x264[@]}" "$work/f.mp4")
   if [[ -n $PY ]]; then
     peer[$quality]=$(stat_of "$work/ref_$quality.csv" matplotlib)
-    mem_peer[$quality]=$(peak_of "$PY" "$here/matplotlib_reference.py" --size "$size" --fps "$fps" -o "$work/m.mp4")
+    mem_peer[$quality]=$(peak_of "${off[@]}" "$PY" "$here/matplotlib_reference.py" --size "$size" --fps "$fps" -o "$work/m.mp4")
   fi
   rm -f "$work/ref_$quality.y4m"
 done
@@ -123,7 +151,7 @@ if [[ $QUICK != 1 ]]; then
     echo "== 10k dots, 1920x1080 at 60 fps, preset $preset ($RUNS interleaved rounds)"
     interleaved "$work/dots_$preset.csv" \
       warpreel "$W render $scene --quality final --set points.count=10000 --preset $preset -o $work/w.mp4 --quiet" \
-      floor "ffmpeg -y -loglevel error -i $work/dots.y4m -c:v libx264 -crf 23 -preset $preset -pix_fmt yuv420p $work/f.mp4"
+      floor "${off[*]} ffmpeg -y -loglevel error -i $work/dots.y4m -c:v libx264 -crf 23 -preset $preset -pix_fmt yuv420p $work/f.mp4"
     read -r a _ <<< "$(stat_of "$work/dots_$preset.csv" warpreel)"
     read -r b _ <<< "$(stat_of "$work/dots_$preset.csv" floor)"
     r=$(ratio "$a" "$b")
@@ -160,22 +188,26 @@ met() { awk -v a="$1" -v b="$2" 'BEGIN { print (a <= b ? "yes" : "NO") }'; }
 echo
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
-printf '%-30s %16s %16s %16s %12s\n' "reference scene (mean ± sd s)" "warpreel" "ffmpeg floor" "matplotlib" "Manim CE*"
+printf '%-30s %16s %16s %16s %16s %12s\n' "reference scene (mean ± sd s)" "warpreel" "ffmpeg floor" \
+  "ffmpeg, THP on" "matplotlib" "Manim CE*"
 for entry in "${sizes[@]}"; do
   read -r quality size fps <<< "$entry"
   manim=$([[ $quality == draft ]] && echo 17.3 || echo 64.6)
   read -r o os <<< "${ours[$quality]}"
   read -r f fs <<< "${floor[$quality]}"
+  i="—" && [[ -n ${installed[$quality]:-} ]] && read -r im is <<< "${installed[$quality]}" && i="$im ± $is"
   p="—" && [[ -n ${peer[$quality]:-} ]] && read -r pm ps <<< "${peer[$quality]}" && p="$pm ± $ps"
-  printf '%-30s %16s %16s %16s %12s\n' "$size ${fps} fps" "$o ± $os" "$f ± $fs" "$p" "$manim"
-  printf '%-30s %16s %16s %16s %12s\n' "  peak memory MB" "${mem_ours[$quality]}" "${mem_floor[$quality]}" \
-    "${mem_peer[$quality]:-—}" "$([[ $quality == final ]] && echo 664 || echo —)"
-  printf '%-30s %16s %16s %16s %12s\n' "  time / warpreel's time" "1.00" "$(ratio "$f" "$o")" \
-    "$([[ -n ${pm:-} ]] && ratio "$pm" "$o" || echo —)" "$(ratio "$manim" "$o")"
-  unset pm
+  printf '%-30s %16s %16s %16s %16s %12s\n' "$size ${fps} fps" "$o ± $os" "$f ± $fs" "$i" "$p" "$manim"
+  printf '%-30s %16s %16s %16s %16s %12s\n' "  peak memory MB" "${mem_ours[$quality]}" "${mem_floor[$quality]}" \
+    "—" "${mem_peer[$quality]:-—}" "$([[ $quality == final ]] && echo 664 || echo —)"
+  printf '%-30s %16s %16s %16s %16s %12s\n' "  time / warpreel's time" "1.00" "$(ratio "$f" "$o")" \
+    "$([[ -n ${im:-} ]] && ratio "$im" "$o" || echo —)" "$([[ -n ${pm:-} ]] && ratio "$pm" "$o" || echo —)" \
+    "$(ratio "$manim" "$o")"
+  unset pm im
 done
 echo "* Manim CE: not installable here (not in Debian, no PyPI access); the issue's numbers, reported, not measured here."
-echo "  'floor' is ffmpeg encoding warpreel's own y4m of the scene with the same settings. Above 1 in the"
+echo "  'floor' is ffmpeg encoding warpreel's own y4m of the scene with the same settings, with transparent"
+echo "  huge pages off as warpreel runs; 'ffmpeg, THP on' the same as installed. Above 1 in the"
 echo "  last row: warpreel is that many times faster; below 1: slower."
 echo
 printf '%-44s %10s %10s %8s  %-22s %s\n' "target" "warpreel" "reference" "ratio" "target" "met"
