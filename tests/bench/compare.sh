@@ -69,9 +69,9 @@ echo "compare.sh  $(date '+%Y-%m-%d %H:%M:%S %Z')"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), $(nproc) cores"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "transparent huge pages: $(cat /sys/kernel/mm/transparent_hugepage/enabled 2> /dev/null || echo unknown);" \
-  "floor and matplotlib: ${off:+off, as for warpreel}${off:-as installed (no way to turn them off here)}"
+  "floor and matplotlib: $([[ -n ${off[*]} ]] && echo "off, as for warpreel" || echo "as installed (perl cannot turn them off here)")"
 echo "tools: $("$W" --version), $(ffmpeg -version | head -1 | cut -d' ' -f1-3), $(hyperfine --version)," \
-  "matplotlib ${PY:+$($PY -c 'import matplotlib; print(matplotlib.__version__)')}${PY:-not installed}"
+  "matplotlib $([[ -n $PY ]] && $PY -c 'import matplotlib; print(matplotlib.__version__)' || echo "not installed")"
 echo
 
 # mean and stddev (s) of a hyperfine CSV row: "1.234 0.056"
