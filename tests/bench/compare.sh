@@ -221,6 +221,7 @@ if [[ $QUICK != 1 ]]; then
   row "  median of the rounds' ratios" "" "" "$(round_ratio "$work/ref_final.csv" warpreel floor)" "" ""
   row "peak memory 1080p60, medium: 4 s | 40 s" "${mem4}MB" "${mem40}MB" "$(ratio "$mem40" "$mem4")" \
     "≤ 150 MB, ±10%" "$(met "$mem40" 150)"
+  row "  x264 alone at medium (the floor's peak)" "${mem_floor[final]}MB" "—" "—" "" ""
   row "peak memory 1080p60, ultrafast: 4 s | 40 s" "${mem4u}MB" "${mem40u}MB" "$(ratio "$mem40u" "$mem4u")" \
     "≤ 150 MB, ±10%" "$(met "$mem40u" 150)"
 fi
