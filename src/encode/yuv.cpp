@@ -321,6 +321,18 @@ struct Run {
 constexpr int kRunMargin = 32;
 static_assert(Damage::kTileWidth % kRunMargin == 0 && Damage::kTileHeight % 2 == 0);
 
+/// The luma columns a run's conversion writes: the run and its margins.
+Run LumaSpan(const Run& run, int width) {
+  return {std::max(0, run.begin - kRunMargin), std::min(width, run.end + kRunMargin)};
+}
+
+/// The chroma samples it writes: sample i filters columns 2i - 1 .. 2i + 1, so the run's columns
+/// reach samples begin / 2 .. end / 2, and their filters the columns begin - 1 .. end + 1, in
+/// the margin.
+Run ChromaSpan(const Run& run, int width) {
+  return {run.begin / 2, std::min(width / 2, run.end / 2 + 1)};
+}
+
 /// The runs of row pair j (rows 2j and 2j + 1, whose chroma also reads rows 2j - 1 and 2j + 2):
 /// the dirty tiles of those rows, merged where their margins would meet. Without damage, the
 /// whole row. Worked out once for each span of tile rows: consecutive row pairs mostly read
@@ -338,26 +350,14 @@ class DirtyRuns {
     const int bottom = std::min(height_ - 1, 2 * j + 2) / Damage::kTileHeight;
     if (top == top_ && bottom == bottom_) return runs_;
     top_ = top, bottom_ = bottom;
-    const int columns = damage_->columns;
-    dirty_.assign(damage_->tiles.begin() + std::size_t(top) * columns,
-                  damage_->tiles.begin() + std::size_t(top + 1) * columns);
-    for (int r = top + 1; r <= bottom; ++r)
-      for (int c = 0; c < columns; ++c) dirty_[c] |= damage_->tiles[std::size_t(r) * columns + c];
     runs_.clear();
-    for (int c = 0; c < columns;) {
-      if (!dirty_[c]) {
-        ++c;
-        continue;
-      }
-      int end = c + 1;
-      while (end < columns && dirty_[end]) ++end;
-      const Run run{c * Damage::kTileWidth, std::min(width_, end * Damage::kTileWidth)};
+    damage_->ForEachRun(top, bottom, [&](int c0, int c1) {
+      const Run run{c0 * Damage::kTileWidth, std::min(width_, c1 * Damage::kTileWidth)};
       if (!runs_.empty() && run.begin - runs_.back().end <= 2 * kRunMargin)
         runs_.back().end = run.end;
       else
         runs_.push_back(run);
-      c = end;
-    }
+    });
     return runs_;
   }
 
@@ -365,7 +365,6 @@ class DirtyRuns {
   const Damage* damage_;
   int width_, height_;
   int top_ = -1, bottom_ = -1;
-  std::vector<std::uint8_t> dirty_;  // the tile rows' columns, any dirty
   std::vector<Run> runs_;
 };
 
@@ -414,17 +413,14 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
         return;
       }
       for (const Run& run : before) {
-        const int from = luma ? std::max(0, run.begin - kRunMargin) : run.begin / 2;
-        const int to =
-            luma ? std::min(width, run.end + kRunMargin) : std::min(width / 2, run.end / 2 + 1);
-        const int lo = std::max(a, from), hi = std::min(b, to);
+        const Run span = luma ? LumaSpan(run, width) : ChromaSpan(run, width);
+        const int lo = std::max(a, span.begin), hi = std::min(b, span.end);
         if (lo < hi) std::memset(row + lo, code, hi - lo);
       }
     };
     int luma_done = 0, chroma_done = 0;  // columns and samples written so far
     for (const Run& run : runs) {
-      const int from = std::max(0, run.begin - kRunMargin),
-                to = std::min(width, run.end + kRunMargin);
+      const auto [from, to] = LumaSpan(run, width);
       fill(y0, luma_done, from, luma_bg, true);
       fill(y1, luma_done, from, luma_bg, true);
       int done = from;
@@ -432,16 +428,14 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
       if (simd) {
         const std::uint32_t* shifted[4] = {rows[0] + from, rows[1] + from, rows[2] + from,
                                            rows[3] + from};
-        const ColumnSums at{interior.br + from, interior.ga + from};
-        if (avx512) {
-          const int wide = RowPairAvx512(shifted, to - from, y0 + from, y1 + from, at);
+        if (avx512) {  // 64 columns a step, then the AVX2 code's 32 for what is left
+          const int wide = RowPairAvx512(shifted, to - from, y0 + from, y1 + from,
+                                         {interior.br + from, interior.ga + from});
           done += wide;
           for (const std::uint32_t*& row : shifted) row += wide;
-          done += RowPairAvx2(shifted, to - done, y0 + done, y1 + done,
-                              {interior.br + done, interior.ga + done});
-        } else {
-          done += RowPairAvx2(shifted, to - from, y0 + from, y1 + from, at);
         }
+        done += RowPairAvx2(shifted, to - done, y0 + done, y1 + done,
+                            {interior.br + done, interior.ga + done});
       }
 #endif
       RowPair(rows, done, to, y0, y1, interior);
@@ -449,9 +443,7 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
       // Column -1 and column width repeat the edge columns
       if (from == 0) sums.br[0] = sums.br[1], sums.ga[0] = sums.ga[1];
       if (to == width) sums.br[width + 1] = sums.br[width], sums.ga[width + 1] = sums.ga[width];
-      // Sample i filters columns 2i - 1 .. 2i + 1: the run's columns reach samples
-      // begin / 2 .. end / 2, and their filters the columns begin - 1 .. end + 1, in the margin
-      const int first = run.begin / 2, last = std::min(width / 2, run.end / 2 + 1);
+      const auto [first, last] = ChromaSpan(run, width);
       fill(cb, chroma_done, first, cb_bg, false);
       fill(cr, chroma_done, first, cr_bg, false);
       int chroma = first;

@@ -61,21 +61,25 @@ struct Damage {
   }
 
   /// Calls f(c0, c1) for each maximal run of tile columns [c0, c1) with a dirty tile in any of
-  /// the tile rows top..bottom, left to right.
+  /// the tile rows top..bottom, left to right. (The rows are OR-ed into one row first, then that
+  /// is scanned: testing every row for every column cost the YUV conversion 9%.)
   template <class F>
   void ForEachRun(int top, int bottom, F f) const {
-    const auto any = [&](int c) {
-      for (int r = top; r <= bottom; ++r)
-        if (dirty(c, r)) return true;
-      return false;
+    thread_local std::vector<std::uint8_t> any;
+    const auto row = [&](int r) {
+      return tiles.begin() + static_cast<std::ptrdiff_t>(r) * columns;
     };
+    any.assign(row(top), row(top) + columns);
+    for (int r = top + 1; r <= bottom; ++r)
+      std::transform(any.begin(), any.end(), row(r), any.begin(),
+                     [](std::uint8_t a, std::uint8_t b) { return std::uint8_t(a | b); });
     for (int c = 0; c < columns;) {
-      if (!any(c)) {
+      if (!any[c]) {
         ++c;
         continue;
       }
       int end = c + 1;
-      while (end < columns && any(end)) ++end;
+      while (end < columns && any[end]) ++end;
       f(c, end);
       c = end;
     }

@@ -79,6 +79,7 @@ stat_of() { awk -F, -v name="$2" '$1 == name { printf "%.3f %.3f", $2, $3 }' "$1
 # peak resident memory (MB) of one run: GNU time's %M is the largest of the process and its children
 peak_of() { /usr/bin/time -f '%M' -o "$work/mem" "$@" > /dev/null 2>&1 && awk '{ printf "%.0f", $1 / 1024 }' "$work/mem"; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
+met() { awk -v a="$1" -v b="$2" 'BEGIN { print (a <= b ? "yes" : "NO") }'; }
 # median over the rounds of CSV of A's time / B's time in the same round: a round that hit a slow
 # stretch of the machine (both commands slower, or one of them far slower) moves it less than it
 # moves the ratio of the means
@@ -156,7 +157,7 @@ if [[ $QUICK != 1 ]]; then
     read -r b _ <<< "$(stat_of "$work/dots_$preset.csv" floor)"
     r=$(ratio "$a" "$b")
     dots_rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "10k dots 1080p60 4 s, $preset / floor" "${a}s" "${b}s" \
-      "$r" "≤ 1.10" "$(awk -v r="$r" 'BEGIN { print (r <= 1.10 ? "yes" : "NO") }')")")
+      "$r" "≤ 1.10" "$(met "$r" 1.10)")")
     dots_rows+=("$(printf '%-44s %10s %10s %8s' "  median of the rounds' ratios" "" "" \
       "$(round_ratio "$work/dots_$preset.csv" warpreel floor)")")
   done
@@ -184,7 +185,6 @@ if [[ $QUICK != 1 ]]; then
 fi
 
 # The table --------------------------------------------------------------------------------------
-met() { awk -v a="$1" -v b="$2" 'BEGIN { print (a <= b ? "yes" : "NO") }'; }
 echo
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
