@@ -69,19 +69,29 @@ target_link_libraries(warpreel_engine
   PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG ZLIB::ZLIB)
 add_dependencies(warpreel_engine warpreel_encode)
 
-file(GLOB WARPREEL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-list(FILTER WARPREEL_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-# The page of `warpreel serve` is compiled in as well, so it is served from any folder.
+# `warpreel serve`'s server and `warpreel bench`'s measurements, each a library of its own that
+# the command-line front (src/app) calls. The page of `warpreel serve` is compiled in, so it is
+# served from any folder.
+file(GLOB WARPREEL_SERVE_SOURCES CONFIGURE_DEPENDS src/serve/*.cpp)
 file(GLOB WARPREEL_SERVE_ASSETS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/serve/*)
 set(WARPREEL_ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/serve_assets.cpp)
 add_custom_command(
   OUTPUT ${WARPREEL_ASSETS_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${WARPREEL_ASSETS_CPP} -DASSETS="${WARPREEL_SERVE_ASSETS}"
-          -P ${CMAKE_SOURCE_DIR}/src/app/embed_assets.cmake
-  DEPENDS ${WARPREEL_SERVE_ASSETS} ${CMAKE_SOURCE_DIR}/src/app/embed_assets.cmake
+          -P ${CMAKE_SOURCE_DIR}/src/serve/embed_assets.cmake
+  DEPENDS ${WARPREEL_SERVE_ASSETS} ${CMAKE_SOURCE_DIR}/src/serve/embed_assets.cmake
   COMMENT "Embedding the page of warpreel serve")
-add_library(warpreel_app STATIC ${WARPREEL_APP_SOURCES} ${WARPREEL_ASSETS_CPP})
-target_link_libraries(warpreel_app PUBLIC warpreel_engine CLI11::CLI11 PkgConfig::HTTPLIB)
+add_library(warpreel_serve STATIC ${WARPREEL_SERVE_SOURCES} ${WARPREEL_ASSETS_CPP})
+target_link_libraries(warpreel_serve PUBLIC warpreel_engine PkgConfig::HTTPLIB)
+
+file(GLOB WARPREEL_BENCH_SOURCES CONFIGURE_DEPENDS src/bench/*.cpp)
+add_library(warpreel_bench STATIC ${WARPREEL_BENCH_SOURCES})
+target_link_libraries(warpreel_bench PUBLIC warpreel_engine)
+
+file(GLOB WARPREEL_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+list(FILTER WARPREEL_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(warpreel_app STATIC ${WARPREEL_APP_SOURCES})
+target_link_libraries(warpreel_app PUBLIC warpreel_serve warpreel_bench warpreel_engine CLI11::CLI11)
 add_executable(warpreel src/app/main.cpp)
 target_link_libraries(warpreel PRIVATE warpreel_app)
 
@@ -98,6 +108,10 @@ target_compile_definitions(warpreel_tests PRIVATE
   WARPREEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(warpreel_tests warpreel)
 catch_discover_tests(warpreel_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES TIMEOUT 240)
+
+# A folder includes only from itself and the folders below it (docs/architecture.md)
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src
+         -P ${CMAKE_SOURCE_DIR}/tests/layering.cmake)
 
 # `warpreel serve` driven in headless Chromium; exit 77 (skipped) without chromium or playwright-core
 find_program(WARPREEL_NODE node)

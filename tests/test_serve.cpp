@@ -6,10 +6,10 @@
 #include <httplib.h>
 #include <catch2/catch.hpp>
 
-#include "app/serve_server.h"
 #include "cli.h"
 #include "math/error.h"
 #include "scene/load.h"
+#include "serve/server.h"
 
 namespace warpreel {
 namespace {
@@ -33,16 +33,16 @@ alpha_y = 0.3
 struct Served {
   test::TempDir dir{"serve"};
   std::string scene = (dir.path / "ggx.toml").string();
-  std::unique_ptr<SceneServer> server;
+  std::unique_ptr<serve::Server> server;
   int port = 0;
 
   Served() {
     test::WriteFile(scene, kScene);
-    ServeOptions options;
+    serve::Options options;
     options.scene = scene;
     options.port = 0;
     options.log = false;
-    server = std::make_unique<SceneServer>(options);
+    server = std::make_unique<serve::Server>(options);
     port = server->Start();
   }
   httplib::Client Client() const {
@@ -263,11 +263,11 @@ TEST_CASE("serve: stats give the chi-square p-value of the stage shown", "[serve
 }
 
 TEST_CASE("serve: scenes of panels take panel.P.stage.K paths", "[serve]") {
-  ServeOptions options;
+  serve::Options options;
   options.scene = "ggx";
   options.port = 0;
   options.log = false;
-  SceneServer server(options);
+  serve::Server server(options);
   int port = server.Start();
   httplib::Client cli("127.0.0.1", port);
   auto info = cli.Get("/api/scene");
@@ -284,16 +284,16 @@ TEST_CASE("serve: scenes of panels take panel.P.stage.K paths", "[serve]") {
 }
 
 TEST_CASE("serve: a bad scene fails before binding, a taken port with a message", "[serve]") {
-  ServeOptions options;
+  serve::Options options;
   options.scene = "no_such_scene";
-  CHECK_THROWS_AS(SceneServer(options), UserError);
-  ServeOptions first;
+  CHECK_THROWS_AS(serve::Server(options), UserError);
+  serve::Options first;
   first.port = 0;
   first.log = false;
-  SceneServer a(first);
-  ServeOptions second = first;
+  serve::Server a(first);
+  serve::Options second = first;
   second.port = a.Start();
-  SceneServer b(second);
+  serve::Server b(second);
   CHECK_THROWS_WITH(b.Bind(), Catch::Contains("cannot listen on 127.0.0.1"));
 }
 

@@ -5,20 +5,20 @@
 #include <fmt/format.h>
 
 #include "app/commands.h"
-#include "app/serve_server.h"
+#include "serve/server.h"
 
 namespace warpreel {
 namespace {
 
-SceneServer* g_server = nullptr;
+serve::Server* g_server = nullptr;
 
 // Ctrl-C ends the accept loop, so the process exits through main with status 0
 extern "C" void StopOnSignal(int) {
   if (g_server) g_server->Stop();
 }
 
-int Run(const ServeOptions& options) {
-  SceneServer server(options);
+int Run(const serve::Options& options) {
+  serve::Server server(options);
   server.Bind();
   fmt::print(stderr, "serving {} at {}\n", options.scene, server.url());
   if (options.host != "127.0.0.1" && options.host != "localhost" && options.host != "::1")
@@ -34,7 +34,7 @@ int Run(const ServeOptions& options) {
 }  // namespace
 
 void AddServeCommand(CLI::App& root, CommandRun& run) {
-  auto o = std::make_shared<ServeOptions>();
+  auto o = std::make_shared<serve::Options>();
   CLI::App* cmd = root.add_subcommand(
       "serve", "a local page to scrub a scene's stages and turn its parameters live");
   cmd->add_option("scene", o->scene,

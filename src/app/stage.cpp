@@ -10,12 +10,12 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/output.h"
-#include "app/serve_stats.h"
 #include "math/error.h"
 #include "math/names.h"
 #include "render/compose.h"
 #include "render/raster.h"
 #include "render/svg.h"
+#include "serve/stats.h"
 
 namespace warpreel {
 namespace {
@@ -32,11 +32,14 @@ struct StageOptions {
 
 int StageIndex(const Panel& panel, const std::string& which) {
   int n = static_cast<int>(panel.stages.size());
-  if (panel.chart) throw UserError("this panel is a histogram of estimates; it has no stages (render the scene instead)");
+  if (panel.chart)
+    throw UserError(
+        "this panel is a histogram of estimates; it has no stages (render the scene instead)");
   char* end = nullptr;
   long k = std::strtol(which.c_str(), &end, 10);
   if (!which.empty() && *end == '\0') {
-    if (k < 1 || k > n) throw UserError(fmt::format("--stage {}: the scene has stages 1 to {}", which, n));
+    if (k < 1 || k > n)
+      throw UserError(fmt::format("--stage {}: the scene has stages 1 to {}", which, n));
     return static_cast<int>(k - 1);
   }
   std::vector<std::string_view> names;
@@ -44,7 +47,8 @@ int StageIndex(const Panel& panel, const std::string& which) {
     if (panel.stages[i].warp->name() == which) return i;
     names.push_back(panel.stages[i].warp->name());
   }
-  throw UserError(fmt::format("--stage {}: no stage of this scene uses that warp{}", which, DidYouMean(which, names)));
+  throw UserError(fmt::format("--stage {}: no stage of this scene uses that warp{}", which,
+                              DidYouMean(which, names)));
 }
 
 std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::vector<Vec3>& x) {
@@ -61,8 +65,10 @@ std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::ve
     fmt::format_to(out, "{}", i);
     for (int k = 0; k < d; ++k) fmt::format_to(out, ",{:.17g}", points.point(i)[k]);
     for (int k = 0; k < coords; ++k) {
-      if (single) fmt::format_to(out, ",{:.9g}", static_cast<float>(x[i][k]));
-      else fmt::format_to(out, ",{:.17g}", x[i][k]);
+      if (single)
+        fmt::format_to(out, ",{:.9g}", static_cast<float>(x[i][k]));
+      else
+        fmt::format_to(out, ",{:.17g}", x[i][k]);
     }
     csv += '\n';
   }
@@ -93,23 +99,24 @@ void AppendShifted(DrawList& into, DrawList from, float dx) {
 
 // The still, and with --histogram a chi-square test of the stage's warp at the still's
 // parameters: its histogram and the integrated pdf drawn to the right, 2 heights wide.
-DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k, const FrameSize& size,
-                            std::optional<ChiSquareResult>* verdict) {
+DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k,
+                            const FrameSize& size, std::optional<ChiSquareResult>* verdict) {
   Composer composer(cache, size.width, size.height);
   DrawList list = composer.still(0, k);
   if (!verdict) return list;
   // The serve page's test and picture of the same still
-  ViewQuery query;
+  serve::ViewQuery query;
   query.stage = k;
-  ViewedStage viewed = StageOfView(single, query);
-  StageStats stats = TestStage(*viewed.data->warp, viewed.params);
+  serve::ViewedStage viewed = serve::StageOfView(single, query);
+  serve::StageStats stats = serve::TestStage(*viewed.data->warp, viewed.params);
   *verdict = stats.result;
   int hist_width = 2 * size.height;
-  DrawList side = HistogramDrawList(viewed, stats, hist_width, size.height);
+  DrawList side = serve::HistogramDrawList(viewed, stats, hist_width, size.height);
   // A 1 px divider, so the two pictures read as two
-  list.items.emplace_back(Rect{Vec2f(static_cast<float>(size.width), 0.0f),
-                               Vec2f(static_cast<float>(size.width) + 1.0f, static_cast<float>(size.height)),
-                               Rgba{0.25f, 0.27f, 0.31f, 1}});
+  list.items.emplace_back(
+      Rect{Vec2f(static_cast<float>(size.width), 0.0f),
+           Vec2f(static_cast<float>(size.width) + 1.0f, static_cast<float>(size.height)),
+           Rgba{0.25f, 0.27f, 0.31f, 1}});
   AppendShifted(list, std::move(side), static_cast<float>(size.width));
   list.width = size.width + hist_width;
   return list;
@@ -117,8 +124,8 @@ DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k,
 
 // Draws stage k of the scene's only panel into still, and its points into csv when given;
 // returns the picture's width.
-int Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext, TempOutput& still, TempOutput* csv,
-         std::optional<ChiSquareResult>* verdict) {
+int Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext,
+         TempOutput& still, TempOutput* csv, std::optional<ChiSquareResult>* verdict) {
   const Stage& stage = single.panels[0].stages[k];
   StageCache cache(single);
   DrawList list = StillWithHistogram(single, cache, k, size, verdict);
@@ -140,7 +147,8 @@ int Draw(const Scene& single, int k, const FrameSize& size, const std::string& e
     // The CSV holds the stage's samples at its final parameters, in the warp's own domain
     const std::vector<Vec3>& x = cache.samples(0, k);
     std::vector<Vec3> live;
-    if (!stage.tracks.empty()) live = SampleStage(stage, StillParams(single.panels[0].stages, k), cache.points());
+    if (!stage.tracks.empty())
+      live = SampleStage(stage, StillParams(single.panels[0].stages, k), cache.points());
     csv->Write(PointsCsv(cache, stage, live.empty() ? x : live));
   }
   return list.width;
@@ -149,16 +157,19 @@ int Draw(const Scene& single, int k, const FrameSize& size, const std::string& e
 int Run(const StageOptions& o) {
   Scene scene = LoadSceneFromOptions(o.scene);
   if (o.panel < 1 || o.panel > static_cast<int>(scene.panels.size()))
-    throw UserError(fmt::format("--panel {}: the scene has panels 1 to {}", o.panel, scene.panels.size()));
+    throw UserError(
+        fmt::format("--panel {}: the scene has panels 1 to {}", o.panel, scene.panels.size()));
   // The still shows the chosen panel alone, filling the frame
   Scene single = scene;
   single.panels = {scene.panels[o.panel - 1]};
   int k = StageIndex(single.panels[0], o.stage);
   const Stage& stage = single.panels[0].stages[k];
   FrameSize size = ResolveFrameSize(o.frame);
-  std::string output = o.output.empty() ? fmt::format("{}_stage{}.png", scene.name, k + 1) : o.output;
+  std::string output =
+      o.output.empty() ? fmt::format("{}_stage{}.png", scene.name, k + 1) : o.output;
   std::string ext = std::filesystem::path(output).extension().string();
-  if (ext != ".png" && ext != ".svg") throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
+  if (ext != ".png" && ext != ".svg")
+    throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
   CheckMemory(single, size, 1, false, o.scene.allow_huge);
 
   // Both outputs are checked before drawing and appear together, or neither does
@@ -170,9 +181,11 @@ int Run(const StageOptions& o) {
   std::optional<ChiSquareResult> verdict;
   int width = 0;
   try {
-    width = Draw(single, k, size, ext, still, csv ? &*csv : nullptr, o.histogram ? &verdict : nullptr);
+    width =
+        Draw(single, k, size, ext, still, csv ? &*csv : nullptr, o.histogram ? &verdict : nullptr);
   } catch (const std::bad_alloc&) {
-    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)", EstimateMemory(single, size, 1, false) / 1e9));
+    throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)",
+                                EstimateMemory(single, size, 1, false) / 1e9));
   }
   ThrowIfInterrupted();
   still.Commit();
@@ -181,11 +194,11 @@ int Run(const StageOptions& o) {
   if (verdict) {
     const ChiSquareResult& r = *verdict;
     bool expected = r.passed != stage.warp->expected_to_fail_check();
-    also += fmt::format("; chi-square {:.1f} on {} dof, p = {:.3g}: {}{}", r.statistic, r.dof, r.p_value,
-                        r.passed ? "pass" : "FAIL", expected ? "" : " (unexpected)");
+    also += fmt::format("; chi-square {:.1f} on {} dof, p = {:.3g}: {}{}", r.statistic, r.dof,
+                        r.p_value, r.passed ? "pass" : "FAIL", expected ? "" : " (unexpected)");
   }
-  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), width, size.height,
-             also);
+  fmt::print(stderr, "wrote {}: stage {} ({}), {}x{}{}\n", output, k + 1, stage.warp->name(), width,
+             size.height, also);
   return 0;
 }
 
@@ -193,16 +206,22 @@ int Run(const StageOptions& o) {
 
 void AddStageCommand(CLI::App& root, CommandRun& run) {
   auto o = std::make_shared<StageOptions>();
-  CLI::App* cmd = root.add_subcommand("stage", "draw one stage of a scene as a still (PNG or SVG) and write its points");
+  CLI::App* cmd = root.add_subcommand(
+      "stage", "draw one stage of a scene as a still (PNG or SVG) and write its points");
   AddSceneOptions(*cmd, o->scene, true);
   AddFrameOptions(*cmd, o->frame, "final");
   cmd->add_option("--stage", o->stage, "stage number (from 1) or the name of its warp")->required();
-  cmd->add_option("--panel", o->panel, "panel number (from 1) for scenes with panels")->capture_default_str();
-  cmd->add_option("-o,--output", o->output, "the still: .png or .svg (default <scene>_stage<K>.png)");
-  cmd->add_option("--points", o->points, "write the stage's points as CSV: id,u1,u2[,u3,u4],x,y[,z]")->type_name("OUT.csv");
+  cmd->add_option("--panel", o->panel, "panel number (from 1) for scenes with panels")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", o->output,
+                  "the still: .png or .svg (default <scene>_stage<K>.png)");
+  cmd->add_option("--points", o->points,
+                  "write the stage's points as CSV: id,u1,u2[,u3,u4],x,y[,z]")
+      ->type_name("OUT.csv");
   cmd->add_flag("--histogram", o->histogram,
-                 "beside the still, a chi-square test of the stage's warp: the histogram of independent samples "
-                 "and the pdf integrated over each cell, on one colour scale");
+                "beside the still, a chi-square test of the stage's warp: the histogram of "
+                "independent samples "
+                "and the pdf integrated over each cell, on one colour scale");
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 

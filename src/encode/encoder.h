@@ -11,7 +11,7 @@
 #include <string_view>
 #include <utility>
 
-#include "render/damage.h"
+#include "pixels/damage.h"
 
 namespace warpreel {
 
@@ -48,7 +48,7 @@ struct FrameView {
   const std::uint8_t* data = nullptr;
   int stride = 0;
   int width = 0, height = 0;
-  /// Where the frame may differ from its background (render/damage.h), or null: lets the YUV
+  /// Where the frame may differ from its background (pixels/damage.h), or null: lets the YUV
   /// conversion skip the rest.
   const Damage* damage = nullptr;
 };

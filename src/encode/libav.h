@@ -14,7 +14,7 @@ extern "C" {
 #include <string_view>
 
 #include "encode/encoder.h"
-#include "render/damage.h"
+#include "pixels/damage.h"
 
 namespace warpreel::av {
 

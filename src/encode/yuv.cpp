@@ -8,7 +8,7 @@
 #define WARPREEL_YUV_AVX2 1
 #endif
 
-#include "render/blend_avx512.h"
+#include "pixels/cpu.h"
 
 namespace warpreel {
 namespace {
@@ -118,8 +118,6 @@ void ChromaRow(const ColumnSums& sums, int from, int chroma_width, std::uint8_t*
 // --- AVX2 --------------------------------------------------------------------------------------
 #ifdef WARPREEL_YUV_AVX2
 
-#define WARPREEL_AVX2 __attribute__((target("avx2")))
-
 /// Every 32-bit lane holds lo in its low and hi in its high 16 bits (pmaddwd's pairs).
 WARPREEL_AVX2 inline __m256i Pair16(std::int32_t lo, std::int32_t hi) {
   return _mm256_set1_epi32(static_cast<std::int32_t>((static_cast<std::uint32_t>(hi) << 16) |
@@ -178,8 +176,7 @@ WARPREEL_AVX2 int RowPairAvx2(const std::uint32_t* const rows[4], int width, std
   return x;
 }
 
-// The same integers on 16 pixels a register: 64 columns a step (WARPREEL_AVX512 and HasAvx512
-// from render/blend_avx512.h)
+// The same integers on 16 pixels a register: 64 columns a step
 
 WARPREEL_AVX512 inline __m512i Pair16x16(std::int32_t lo, std::int32_t hi) {
   return _mm512_set1_epi32(static_cast<std::int32_t>((static_cast<std::uint32_t>(hi) << 16) |
@@ -285,8 +282,7 @@ WARPREEL_AVX2 int ChromaRowAvx2(const ColumnSums& sums, int chroma_width, std::u
 }
 
 bool CpuHasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+  return cpu::HasAvx2();
 }
 #else
 bool CpuHasAvx2() {
@@ -386,7 +382,7 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
   const ColumnSums interior{sums.br + 1, sums.ga + 1};
   const bool simd = path != YuvPath::Portable && CpuHasAvx2();
 #ifdef WARPREEL_YUV_AVX2
-  const bool avx512 = simd && path == YuvPath::Fastest && avx512::HasAvx512();
+  const bool avx512 = simd && path == YuvPath::Fastest && cpu::HasAvx512();
 #endif
   // What the conversion of a clean tile's pixels gives: a sample whose filter reads only
   // background pixels sums 32 of them (weights 1 3 3 1 down, 1 2 1 across)

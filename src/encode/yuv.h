@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/damage.h"
+#include "pixels/damage.h"
 
 namespace warpreel {
 

@@ -1,21 +1,15 @@
 #pragma once
 // Premultiplied "over" (OverByte's integers) on 32 bytes at a time, widened to 16-bit words in
-// one 512-bit register, for the dot blitter and the stroke masks. Callers check HasAvx512()
-// before calling any of these; on other CPUs and compilers they are not compiled.
+// one 512-bit register, for the dot blitter and the stroke masks. Callers check
+// cpu::HasAvx512() before calling any of these; on other CPUs and compilers they are not compiled.
+#include "pixels/cpu.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 
 #include <cstdint>
 
-#define WARPREEL_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl")))
-
 namespace warpreel::avx512 {
-
-/// True when this CPU runs the code below.
-inline bool HasAvx512() {
-  static const bool has = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
-  return has;
-}
 
 /// Div255 on 32 words.
 WARPREEL_AVX512 inline __m512i Div255(__m512i x) {

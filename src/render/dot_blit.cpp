@@ -98,7 +98,6 @@ void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, cons
 #if defined(__x86_64__)
 // The same arithmetic as OverByte on a chunk's 16 bytes widened to 16 bits in one AVX2
 // register (SSE2 needs two), the fill and the rim blended before the pixels are stored again.
-#define WARPREEL_AVX2 __attribute__((target("avx2")))
 
 WARPREEL_AVX2 inline __m256i Div255x16(__m256i x) {
   x = _mm256_add_epi16(x, _mm256_set1_epi16(128));
@@ -207,8 +206,7 @@ bool BlitInside(const DotSprite& s, int x0, int y0, std::uint32_t argb, Image& i
 }
 
 bool HasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+  return cpu::HasAvx2();
 }
 #else
 void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
@@ -233,7 +231,7 @@ int Quantise(float v) {
 void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath path) {
   const bool avx2 = path != BlitPath::Portable && HasAvx2();
 #if defined(__x86_64__)
-  const bool avx512 = path == BlitPath::Fastest && avx512::HasAvx512();
+  const bool avx512 = path == BlitPath::Fastest && cpu::HasAvx512();
 #else
   const bool avx512 = false;
 #endif

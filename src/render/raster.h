@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "render/damage.h"
+#include "pixels/damage.h"
 #include "render/drawlist.h"
 
 namespace warpreel {

@@ -157,7 +157,7 @@ bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
   std::uint8_t channel[4];
   std::memcpy(channel, &argb, 4);
 #if defined(__x86_64__)
-  const auto blend = !portable && avx512::HasAvx512()
+  const auto blend = !portable && cpu::HasAvx512()
                          ? (a == 255 ? BlendRunAvx512<true> : BlendRunAvx512<false>)
                          : nullptr;
 #else

@@ -8,7 +8,7 @@
 
 #include "math/integrand.h"
 #include "math/pointsets.h"
-#include "stats/estimator.h"
+#include "scene/estimator_spec.h"
 #include "warps/warp.h"
 
 namespace warpreel {

@@ -40,19 +40,6 @@ Term TermAt(const EstimatorSpec& spec, Pcg32& rng) {
 
 }  // namespace
 
-double ExpCosine::I() const {
-  return kTwoPi * std::expm1(theta) / theta;
-}
-double ExpCosine::dI() const {
-  return kTwoPi * (std::exp(theta) * (theta - 1) + 1) / (theta * theta);
-}
-double ExpCosine::UniformCovarianceTimesN() const {
-  // Under uniform sampling p = 1/2π and z ~ U[0,1]: ∫ h h'/p dω = 4π² ∫ z e^{2θz} dz
-  double t2 = 2 * theta;
-  double moment = 4 * Pi<double> * Pi<double> * (std::exp(t2) * (t2 - 1) + 1) / (t2 * t2);
-  return moment - I() * dI();
-}
-
 double EstimatorRun::ci99() const {
   return values.empty() ? 0.0 : 2.576 * std::sqrt(variance / static_cast<double>(values.size()));
 }

@@ -1,47 +1,15 @@
 #pragma once
-// Monte Carlo estimators as data: an integrand, a sampling warp with its pdf, N samples per
-// estimate, M estimates, a seed. Running one gives the M estimates and, beside them, what the
-// seed's formulas predict (variance of importance sampling; the bias of a gradient that reuses
+// Running a Monte Carlo estimator (scene/estimator_spec.h: an integrand, a sampling warp with its
+// pdf, N samples per estimate, M estimates, a seed) gives the M estimates and, beside them, what
+// the seed's formulas predict (variance of importance sampling; the bias of a gradient that reuses
 // its samples), so a chart can draw the statistics computed, not hand-typed ones.
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
-#include "math/integrand.h"
-#include "warps/warp.h"
+#include "scene/estimator_spec.h"
 
 namespace warpreel {
-
-enum class Quantity {
-  Integral,             ///< ⟨I⟩ = (1/N) Σ f(ω)/pdf(ω)
-  GradientCorrelated,   ///< f'(⟨I(θ)⟩_Y) ⟨I'(θ)⟩_Y: the same samples for both
-  GradientIndependent,  ///< f'(⟨I(θ)⟩_Y) ⟨I'(θ)⟩_Z: independent samples Y and Z
-};
-
-/// h_θ(ω) = exp(θ cos θ_ω) over the hemisphere, whose I, I' and the covariance of their uniform
-/// estimators have closed forms. The objective is f(y) = (y − target)²/2, so f'(y) = y − target.
-struct ExpCosine {
-  double theta = 1.0;
-  double target = 0.0;
-  double h(const Vec3& w) const { return std::exp(theta * w.z); }
-  double dh(const Vec3& w) const { return w.z * std::exp(theta * w.z); }
-  double I() const;   ///< 2π (e^θ − 1)/θ
-  double dI() const;  ///< 2π (e^θ(θ − 1) + 1)/θ²
-  double gradient() const { return (I() - target) * dI(); }
-  /// N Cov(⟨I⟩, ⟨I'⟩) for uniform hemisphere sampling: ∫ h h'/p dω − I I', in closed form.
-  double UniformCovarianceTimesN() const;
-};
-
-struct EstimatorSpec {
-  const Warp* warp = nullptr;
-  WarpParams params;
-  Quantity quantity = Quantity::Integral;
-  const Integrand* integrand = nullptr;  ///< for Quantity::Integral
-  ExpCosine gradient;                    ///< for the gradient quantities
-  int samples = 16;                      ///< N per estimate
-  int estimates = 2000;                  ///< M
-  std::uint64_t seed = 1;
-};
 
 struct EstimatorRun {
   std::vector<double> values;     ///< the M estimates, in order

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "anim/timeline.h"
-#include "app/bench.h"
+#include "bench/bench.h"
 #include "render/compose.h"
 #include "render/raster.h"
 #include "scene/load.h"

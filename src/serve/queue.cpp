@@ -1,6 +1,6 @@
-#include "app/serve_queue.h"
+#include "serve/queue.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 namespace {
 
 thread_local bool t_shedding = false;
@@ -68,4 +68,4 @@ void SheddingQueue::Work(bool shedding) {
   }
 }
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

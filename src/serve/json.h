@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-namespace warpreel {
+namespace warpreel::serve {
 
 /// s as a JSON string literal.
 inline std::string JsonString(std::string_view s) {
@@ -35,4 +35,4 @@ inline std::string JsonBool(bool b) {
   return b ? "true" : "false";
 }
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

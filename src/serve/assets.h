@@ -3,15 +3,15 @@
 #include <span>
 #include <string_view>
 
-namespace warpreel {
+namespace warpreel::serve {
 
 /// One file of the page: its name (no folder) and its bytes.
-struct ServeAsset {
+struct Asset {
   std::string_view name;
   std::string_view bytes;
 };
 
 /// Every file of assets/serve/, in name order.
-std::span<const ServeAsset> ServeAssets();
+std::span<const Asset> Assets();
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

@@ -4,9 +4,9 @@
 #include <memory>
 #include <string>
 
-namespace warpreel {
+namespace warpreel::serve {
 
-struct ServeOptions {
+struct Options {
   std::string scene = "cosine_hemisphere";  ///< as the command line gives it
   std::string host = "127.0.0.1";
   int port = 8000;        ///< 0 picks a free port
@@ -16,13 +16,13 @@ struct ServeOptions {
   int stats_slots = 2;    ///< chi-square tests run at once, likewise
 };
 
-class SceneServer {
+class Server {
  public:
   /// Loads the scene once, so a bad scene fails here with its UserError, before any binding.
-  explicit SceneServer(ServeOptions options);
-  ~SceneServer();
-  SceneServer(const SceneServer&) = delete;
-  SceneServer& operator=(const SceneServer&) = delete;
+  explicit Server(Options options);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
 
   /// Binds host:port and returns the port (the chosen one for port 0); throws UserError.
   int Bind();
@@ -40,4 +40,4 @@ class SceneServer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

@@ -1,4 +1,4 @@
-#include "app/serve_query.h"
+#include "serve/query.h"
 
 #include <algorithm>
 #include <charconv>
@@ -11,7 +11,7 @@
 #include "math/names.h"
 #include "scene/load.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 namespace {
 
 // A page needs a handful of overrides; hundreds would only be an attempt to slow the loader down
@@ -107,18 +107,17 @@ ViewQuery ParseViewQuery(const QueryParams& params) {
     throw UserError("frame= and stage= exclude each other: a frame of the animation, or one stage");
   if (params.count("w")) q.width = static_cast<int>(WholeNumber(params, "w", 16, 3840));
   if (params.count("h")) q.height = static_cast<int>(WholeNumber(params, "h", 16, 2160));
-  if (static_cast<long>(q.width) * q.height > kServeMaxPixels)
-    throw UserError(
-        fmt::format("w={}, h={}: more than {} pixels", q.width, q.height, kServeMaxPixels));
+  if (static_cast<long>(q.width) * q.height > kMaxPixels)
+    throw UserError(fmt::format("w={}, h={}: more than {} pixels", q.width, q.height, kMaxPixels));
   return q;
 }
 
 Scene LoadViewScene(const std::string& scene_arg, const ViewQuery& q) {
   Scene scene = LoadScene(scene_arg, q.sets);
-  if (scene.count > kServeMaxPoints)
+  if (scene.count > kMaxPoints)
     throw UserError(fmt::format(
         "{} points: the page draws at most {} per picture (warpreel render takes up to {})",
-        scene.count, kServeMaxPoints, kMaxPointCount));
+        scene.count, kMaxPoints, kMaxPointCount));
   int panels = static_cast<int>(scene.panels.size());
   if (q.panel >= panels)
     throw UserError(fmt::format("panel={}: the scene has panels 1 to {}", q.panel + 1, panels));
@@ -127,10 +126,10 @@ Scene LoadViewScene(const std::string& scene_arg, const ViewQuery& q) {
     throw UserError(fmt::format("panel={}: a chart of estimates, with no stages", q.panel + 1));
   if (q.stage && *q.stage >= stages)
     throw UserError(fmt::format("stage={}: the panel has stages 1 to {}", *q.stage + 1, stages));
-  int frames = FrameCount(SceneDuration(scene), kServeFps);
+  int frames = FrameCount(SceneDuration(scene), kFps);
   if (q.frame >= frames)
-    throw UserError(fmt::format("frame={}: the scene has frames 0 to {} at {} fps", q.frame,
-                                frames - 1, kServeFps));
+    throw UserError(
+        fmt::format("frame={}: the scene has frames 0 to {} at {} fps", q.frame, frames - 1, kFps));
   return scene;
 }
 
@@ -145,4 +144,4 @@ std::string ShellQuote(std::string_view arg) {
   return quoted + "'";
 }
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

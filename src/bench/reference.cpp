@@ -3,7 +3,7 @@
 // tests/bench/compare.sh runs the same with hyperfine; this is the in-run summary.
 #include <fmt/format.h>
 
-#include "app/bench.h"
+#include "bench/bench.h"
 
 namespace warpreel::bench {
 
@@ -81,10 +81,12 @@ std::optional<Table> ReferenceTable(const Context& context) {
       "Manim CE is not installable here (not in Debian, no PyPI access): its rows are the issue's "
       "numbers, reported, "
       "not measured here.",
-      "Every process here runs with transparent huge pages off, as warpreel does (it turns them off "
+      "Every process here runs with transparent huge pages off, as warpreel does (it turns them "
+      "off "
       "for itself and the processes it starts): where a VM's host takes free memory back, a huge "
       "page's first touch costs up to 20 times a small page's, and ffmpeg as installed (x264 asks "
-      "for huge pages) is slower for it than x264's own work; tests/bench/compare.sh measures both."};
+      "for huge pages) is slower for it than x264's own work; tests/bench/compare.sh measures "
+      "both."};
   if (!ffmpeg) table.notes.push_back("ffmpeg not found: no floor row.");
   if (python.empty())
     table.notes.push_back("python3 with matplotlib and numpy not found: no matplotlib row.");

@@ -2,7 +2,7 @@
 // 1080p frame, that frame as SVG, a still of 10k points and a GIF as whole processes.
 #include <fmt/format.h>
 
-#include "app/bench.h"
+#include "bench/bench.h"
 #include "render/compose.h"
 #include "render/dot_blit.h"
 #include "render/raster.h"

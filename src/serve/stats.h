@@ -7,14 +7,14 @@
 #include <mutex>
 #include <string>
 
-#include "app/serve_query.h"
 #include "render/drawlist.h"
+#include "serve/query.h"
 #include "stats/chi2.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 
 /// Independent samples per test: enough for a 51-cell grid, quick enough for a slider.
-inline constexpr std::uint64_t kServeChiSquareSamples = 200'000;
+inline constexpr std::uint64_t kChiSquareSamples = 200'000;
 
 /// The stage a view shows and its parameters at that moment (keyframes applied).
 struct ViewedStage {
@@ -32,7 +32,7 @@ struct StageStats {
   Histogram histogram;
 };
 
-/// A chi-square test of the warp at these parameters, kServeChiSquareSamples independent samples.
+/// A chi-square test of the warp at these parameters, kChiSquareSamples independent samples.
 StageStats TestStage(const Warp& warp, const WarpParams& params);
 
 /// The most recent results by warp and exact parameters.
@@ -54,4 +54,4 @@ std::string StatsJson(const ViewedStage& viewed, const StageStats& stats);
 DrawList HistogramDrawList(const ViewedStage& viewed, const StageStats& stats, int width,
                            int height);
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

@@ -1,4 +1,4 @@
-#include "app/serve_server.h"
+#include "serve/server.h"
 
 #include <atomic>
 #include <chrono>
@@ -7,17 +7,17 @@
 #include <fmt/format.h>
 #include <httplib.h>
 
-#include "app/serve_api.h"
-#include "app/serve_assets.h"
-#include "app/serve_queue.h"
-#include "app/serve_stats.h"
 #include "math/error.h"
 #include "render/png_memory.h"
 #include "render/raster.h"
 #include "render/svg.h"
 #include "scene/load.h"
+#include "serve/api.h"
+#include "serve/assets.h"
+#include "serve/queue.h"
+#include "serve/stats.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 namespace {
 
 using httplib::Request;
@@ -78,8 +78,8 @@ double MillisecondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-struct SceneServer::Impl {
-  ServeOptions options;
+struct Server::Impl {
+  Options options;
   bool panels_in_file = false;
   int port = -1;
   httplib::Server server;
@@ -87,7 +87,7 @@ struct SceneServer::Impl {
   StatsCache stats;
   std::thread thread;
 
-  explicit Impl(ServeOptions o)
+  explicit Impl(Options o)
       : options(std::move(o)),
         picture_slots(options.picture_slots),
         stats_slots(options.stats_slots) {}
@@ -100,10 +100,10 @@ struct SceneServer::Impl {
                     what));
   }
 
-  void Asset(const Request& req, const QueryParams& params, Response& res) {
+  void PageFile(const Request& req, const QueryParams& params, Response& res) {
     const std::string& path = req.path;
     std::string_view name = path == "/" ? "index.html" : std::string_view(path).substr(1);
-    for (const ServeAsset& asset : ServeAssets())
+    for (const Asset& asset : Assets())
       if (asset.name == name) {
         RejectUnknownParams(params, {});
         res.set_header("Cache-Control", "no-cache");
@@ -202,7 +202,7 @@ struct SceneServer::Impl {
         if (path == "/api/command") return Command(params, res);
         return Fail(res, 404, fmt::format("{}: no such API", Printable(path)));
       }
-      return Asset(req, ParseQueryString(req.target), res);
+      return PageFile(req, ParseQueryString(req.target), res);
     } catch (const UserError& e) {
       Fail(res, 400, e.what());
     } catch (const std::exception& e) {
@@ -211,7 +211,7 @@ struct SceneServer::Impl {
   }
 };
 
-SceneServer::SceneServer(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+Server::Server(Options options) : impl_(std::make_unique<Impl>(std::move(options))) {
   Impl& s = *impl_;
   Scene scene = LoadScene(s.options.scene);
   s.panels_in_file = PanelsInFile(s.options.scene, scene);
@@ -243,11 +243,11 @@ SceneServer::SceneServer(ServeOptions options) : impl_(std::make_unique<Impl>(st
   });
 }
 
-SceneServer::~SceneServer() {
+Server::~Server() {
   Stop();
 }
 
-int SceneServer::Bind() {
+int Server::Bind() {
   Impl& s = *impl_;
   bool bound = false;
   if (s.options.port == 0) {
@@ -265,12 +265,12 @@ int SceneServer::Bind() {
   return s.port;
 }
 
-void SceneServer::Listen() {
+void Server::Listen() {
   if (!impl_->server.listen_after_bind())
     throw UserError(fmt::format("the server at {} stopped", url()));
 }
 
-int SceneServer::Start() {
+int Server::Start() {
   int port = Bind();
   auto done = std::make_shared<std::atomic<bool>>(false);
   impl_->thread = std::thread([this, done] {
@@ -284,15 +284,15 @@ int SceneServer::Start() {
   return port;
 }
 
-void SceneServer::Stop() {
+void Server::Stop() {
   impl_->server.stop();
   if (impl_->thread.joinable()) impl_->thread.join();
 }
 
-std::string SceneServer::url() const {
+std::string Server::url() const {
   const std::string& host = impl_->options.host;
   return fmt::format("http://{}:{}/", host.find(':') != std::string::npos ? "[" + host + "]" : host,
                      impl_->port);
 }
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

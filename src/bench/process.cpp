@@ -12,7 +12,7 @@
 #include <fstream>
 #include <thread>
 
-#include "app/bench.h"
+#include "bench/bench.h"
 
 extern char** environ;
 

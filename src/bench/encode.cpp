@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "app/bench.h"
+#include "bench/bench.h"
 #include "encode/compare.h"
 #include "encode/encoder.h"
 #include "render/compose.h"

@@ -3,10 +3,10 @@
 // controls, the picture of a view, and the commands that reproduce it.
 #include <string>
 
-#include "app/serve_query.h"
 #include "render/drawlist.h"
+#include "serve/query.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 
 /// The --set path of a stage: "stage.K" in scenes of [[stage]], "panel.P.stage.K" in panels.
 std::string StagePath(bool panels_in_file, int panel, int stage);
@@ -25,4 +25,4 @@ DrawList ViewDrawList(const Scene& scene, const ViewQuery& query);
 /// GET /api/command: {"render": the video at these settings, "still": this picture alone}.
 std::string CommandJson(const std::string& scene_arg, const Scene& scene, const ViewQuery& query);
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

@@ -1,8 +1,8 @@
 # Writes a C++ file holding every file of assets/serve/ as a byte array, by file name, for the
-# page of `warpreel serve` (see serve_assets.h).
+# page of `warpreel serve` (see assets.h).
 separate_arguments(ASSETS)
 list(SORT ASSETS)
-set(body "// Generated from assets/serve/* by embed_assets.cmake; do not edit.\n#include \"app/serve_assets.h\"\n\nnamespace warpreel {\nnamespace {\n")
+set(body "// Generated from assets/serve/* by embed_assets.cmake; do not edit.\n#include \"serve/assets.h\"\n\nnamespace warpreel::serve {\nnamespace {\n")
 set(table "")
 set(i 0)
 foreach(path IN LISTS ASSETS)
@@ -13,7 +13,7 @@ foreach(path IN LISTS ASSETS)
   string(APPEND table "    {\"${name}\", std::string_view(reinterpret_cast<const char*>(kAsset${i}), sizeof(kAsset${i}) - 1)},\n")
   math(EXPR i "${i} + 1")
 endforeach()
-string(APPEND body "}  // namespace\n\nstd::span<const ServeAsset> ServeAssets() {\n  static const ServeAsset kAssets[] = {\n${table}    {\"\", \"\"}};\n  return {kAssets, sizeof(kAssets) / sizeof(kAssets[0]) - 1};\n}\n\n}  // namespace warpreel\n")
+string(APPEND body "}  // namespace\n\nstd::span<const Asset> Assets() {\n  static const Asset kAssets[] = {\n${table}    {\"\", \"\"}};\n  return {kAssets, sizeof(kAssets) / sizeof(kAssets[0]) - 1};\n}\n\n}  // namespace warpreel::serve\n")
 file(WRITE ${OUT}.tmp "${body}")
 file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)
 file(REMOVE ${OUT}.tmp)

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "app/bench.h"
+#include "bench/bench.h"
 #include "math/rng.h"
 #include "warps/disk.h"
 #include "warps/gaussian.h"

@@ -1,4 +1,4 @@
-#include "app/serve_api.h"
+#include "serve/api.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +6,12 @@
 #include <fmt/format.h>
 
 #include "anim/timeline.h"
-#include "app/serve_json.h"
 #include "math/error.h"
 #include "render/compose.h"
 #include "scene/load.h"
+#include "serve/json.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 namespace {
 
 /// A slider's range and scale for a parameter: the practical part of its valid range.
@@ -98,7 +98,7 @@ std::string PanelJson(const Panel& panel, int p, bool panels_in_file) {
 // The options of `warpreel render` and `warpreel stage` that every command of a view shares
 std::string SceneArgs(const std::string& scene_arg, const ViewQuery& q) {
   std::string args = ShellQuote(scene_arg);
-  if (q.width == kServeWidth && q.height == kServeHeight)
+  if (q.width == kWidth && q.height == kHeight)
     args += " --quality preview";
   else
     args += fmt::format(" --quality preview --size {}x{}", q.width, q.height);
@@ -142,9 +142,9 @@ std::string SceneJson(const Scene& scene, bool panels_in_file) {
       "\"dimension\":{},\"patterns\":[{}],\"max_count\":{}}},\"view\":{{\"grid_lines\":{}}},"
       "\"highlight\":{{\"ids\":{}}},\"panels_in_file\":{},\"panels\":[{}]}}",
       JsonString(scene.name), JsonString(scene.title), JsonString(scene.source),
-      JsonNumber(duration), kServeFps, FrameCount(duration, kServeFps), kServeWidth, kServeHeight,
+      JsonNumber(duration), kFps, FrameCount(duration, kFps), kWidth, kHeight,
       JsonString(kPatternNames[static_cast<int>(scene.pattern)]), scene.count, scene.seed,
-      scene.dimension, patterns, kServeMaxPoints, JsonBool(scene.view.grid_lines),
+      scene.dimension, patterns, kMaxPoints, JsonBool(scene.view.grid_lines),
       scene.highlight.ids.size(), JsonBool(panels_in_file), panels);
 }
 
@@ -174,4 +174,4 @@ std::string CommandJson(const std::string& scene_arg, const Scene& scene, const 
   return fmt::format("{{\"render\":{},\"still\":{}}}", JsonString(render), JsonString(still));
 }
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

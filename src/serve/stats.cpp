@@ -1,15 +1,15 @@
-#include "app/serve_stats.h"
+#include "serve/stats.h"
 
 #include <algorithm>
 
 #include <fmt/format.h>
 
 #include "anim/timeline.h"
-#include "app/serve_json.h"
 #include "math/error.h"
 #include "render/colormap.h"
+#include "serve/json.h"
 
-namespace warpreel {
+namespace warpreel::serve {
 namespace {
 
 // Every parameter at full precision: two settings share a result only when they are equal
@@ -53,7 +53,7 @@ ViewedStage StageOfView(const Scene& scene, const ViewQuery& q) {
 StageStats TestStage(const Warp& warp, const WarpParams& params) {
   StageStats stats;
   ChiSquareOptions options;
-  options.samples = kServeChiSquareSamples;
+  options.samples = kChiSquareSamples;
   stats.result = ChiSquareTest(warp, params, options, &stats.histogram);
   return stats;
 }
@@ -150,4 +150,4 @@ DrawList HistogramDrawList(const ViewedStage& v, const StageStats& stats, int wi
   return list;
 }
 
-}  // namespace warpreel
+}  // namespace warpreel::serve

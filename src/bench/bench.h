@@ -1,5 +1,5 @@
 #pragma once
-// Private to `warpreel bench`: the tables its sections fill, and the timing they share. Every
+// `warpreel bench`: the tables its sections fill, and the timing they share. Every
 // number in a table is measured in the run that prints it.
 #include <chrono>
 #include <optional>
@@ -53,6 +53,9 @@ double BestOf(int repeats, F&& f) {
 
 /// Prints the table with aligned columns (labels left, numbers right) to stdout.
 void PrintTable(const Table& table);
+/// The tables in long form (table, row, column, value), one line per cell: one file holds
+/// tables of different shapes. Numbers are written in full, labels as their text.
+std::string Csv(const std::vector<Table>& tables);
 
 /// A fresh folder for a section's scratch files, removed with the object.
 struct ScratchDir {
@@ -81,7 +84,8 @@ Timed RunTimed(const std::vector<std::string>& argv);
 Timed MedianRun(int runs, const std::vector<std::string>& argv);
 /// The median of each command over `runs` rounds that run every command in turn, so that a
 /// machine whose speed drifts slows them alike (their ratios are what the tables compare).
-std::vector<Timed> InterleavedMedians(int runs, const std::vector<std::vector<std::string>>& commands);
+std::vector<Timed> InterleavedMedians(int runs,
+                                      const std::vector<std::vector<std::string>>& commands);
 /// True when argv runs and exits with status 0.
 bool Succeeds(const std::vector<std::string>& argv);
 /// This program's own path, to time it as a user runs it.
@@ -103,5 +107,9 @@ Table TargetTable(const Context& context);
 /// Section 6: the reference scene against ffmpeg alone and matplotlib, when they are installed;
 /// nullopt (with the reason on stderr) when the scene file or the tools are missing.
 std::optional<Table> ReferenceTable(const Context& context);
+
+/// Every section in turn, each printed as it is done, under a header naming the machine, its
+/// load average and the build; the tables, for --csv.
+std::vector<Table> RunAll(const Context& context);
 
 }  // namespace warpreel::bench

@@ -11,7 +11,7 @@
 
 #include <httplib.h>
 
-namespace warpreel {
+namespace warpreel::serve {
 
 /// cpp-httplib's task queue with a bound. Its own ThreadPool queues every accepted connection
 /// without limit; this one hands connections beyond the workers and a backlog to one more
@@ -53,4 +53,4 @@ class Slot {
   bool held_;
 };
 
-}  // namespace warpreel
+}  // namespace warpreel::serve
