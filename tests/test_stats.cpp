@@ -8,6 +8,7 @@
 #include "stats/suite.h"
 #include "warps/adapter.h"
 #include "warps/hemisphere.h"
+#include "warps/triangle.h"
 
 namespace warpreel {
 namespace {
@@ -172,7 +173,7 @@ TEST_CASE("a sample in a cell expecting none fails and names the cell", "[stats]
 }
 
 TEST_CASE("grid coordinates round-trip for every domain", "[stats]") {
-  WarpParams params;
+  const WarpParams params = FindWarp("triangle_fold")->defaults();
   for (Domain domain :
        {Domain::Square, Domain::Cube, Domain::Disk, Domain::Hemisphere, Domain::Sphere,
         Domain::Strip, Domain::Plane, Domain::Space, Domain::Triangle}) {
@@ -188,25 +189,30 @@ TEST_CASE("grid coordinates round-trip for every domain", "[stats]") {
   }
 }
 
-TEST_CASE("a triangle's grid frame holds it at half the rectangle, p bottom left when it can", "[stats]") {
+TEST_CASE("a triangle's grid frame holds it at half the rectangle, p bottom left when it can",
+          "[stats]") {
   auto rectangle_area = [](const GridMap& map) {
     return (map.axes[0].hi - map.axes[0].lo) * (map.axes[1].hi - map.axes[1].lo);
   };
-  WarpParams seed;  // r projects inside p -> q: the frame is the scene's own, p at the origin
-  GridMap map = MakeGridMap(Domain::Triangle, seed);
-  CHECK(glm::length(map.origin - seed.p) < 1e-12);
-  CHECK(glm::dot(map.e1, glm::normalize(seed.q - seed.p)) > 1 - 1e-12);
-  Vec3 to_r = map.ToAxes(seed.r);
+  const Warp& fold = *FindWarp("triangle_fold");
+  // r projects inside p -> q: the frame is the scene's own, p at the origin
+  WarpParams params = fold.defaults();
+  auto [p, q, r] = TriangleVertices(params);
+  GridMap map = MakeGridMap(Domain::Triangle, params);
+  CHECK(glm::length(map.origin - p) < 1e-12);
+  CHECK(glm::dot(map.e1, glm::normalize(q - p)) > 1 - 1e-12);
+  Vec3 to_r = map.ToAxes(r);
   CHECK(to_r.y > 0);
-  double area = 0.5 * glm::length(glm::cross(seed.q - seed.p, seed.r - seed.p));
+  double area = 0.5 * glm::length(glm::cross(q - p, r - p));
   CHECK(rectangle_area(map) == Approx(2 * area).epsilon(1e-12));
 
-  WarpParams obtuse;  // r beyond q: the longest edge, p -> r, is the base instead
-  obtuse.p = Vec3(0, 0, 0), obtuse.q = Vec3(1, 0, 0), obtuse.r = Vec3(3, 1, 0);
-  map = MakeGridMap(Domain::Triangle, obtuse);
-  area = 0.5 * glm::length(glm::cross(obtuse.q - obtuse.p, obtuse.r - obtuse.p));
+  // r beyond q: the longest edge, p -> r, is the base instead
+  p = Vec3(0, 0, 0), q = Vec3(1, 0, 0), r = Vec3(3, 1, 0);
+  *params.Vector("p") = p, *params.Vector("q") = q, *params.Vector("r") = r;
+  map = MakeGridMap(Domain::Triangle, params);
+  area = 0.5 * glm::length(glm::cross(q - p, r - p));
   CHECK(rectangle_area(map) == Approx(2 * area).epsilon(1e-12));
-  for (const Vec3& v : {obtuse.p, obtuse.q, obtuse.r}) {
+  for (const Vec3& v : {p, q, r}) {
     Vec3 a = map.ToAxes(v);
     CHECK(a.y >= -1e-12);
   }

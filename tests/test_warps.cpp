@@ -20,36 +20,54 @@ namespace {
 constexpr float kOneMinusF = OneMinusEpsilon<float>;
 constexpr double kOneMinusD = OneMinusEpsilon<double>;
 
+/// A parameter by name, as a scene sets it.
+template <class P>
+auto& S(P& p, std::string_view name) {
+  return *p.Scalar(name);
+}
+template <class P>
+auto& V(P& p, std::string_view name) {
+  return *p.Vector(name);
+}
+
 /// Parameter sets per warp: the defaults plus the extremes the issue lists.
 std::vector<WarpParams> ParamSets(std::string_view name) {
   std::vector<WarpParams> sets;
   auto with = [&](auto set) {
-    WarpParams p;
+    WarpParams p = FindWarp(name)->defaults();
     set(p), sets.push_back(p);
   };
   std::vector<std::pair<double, double>> alphas = {{1e-4, 1e-4}, {0.05, 0.05}, {0.5, 0.5}, {1, 1},
                                                    {1, 1e-4},    {1e-4, 1},    {0.3, 0.1}};
   if (name == "exponential" || name == "rayleigh") {
-    for (double rate : {1.0, 0.1, 10.0, 1e-6, 1e6}) with([&](WarpParams& p) { p.rate = rate; });
+    for (double rate : {1.0, 0.1, 10.0, 1e-6, 1e6})
+      with([&](WarpParams& p) { S(p, "rate") = rate; });
   } else if (name == "ggx_ndf") {
-    for (auto [ax, ay] : alphas) with([&](WarpParams& p) { p.alpha_x = ax, p.alpha_y = ay; });
+    for (auto [ax, ay] : alphas)
+      with([&](WarpParams& p) { S(p, "alpha_x") = ax, S(p, "alpha_y") = ay; });
   } else if (name == "ggx_vndf") {
     for (auto [ax, ay] : alphas)
       for (Vec3 wi : {Vec3(0, 0, 1), Vec3(0.6, 0, 0.8), Vec3(1, 0, 1e-6), Vec3(-0.3, 0.7, 1e-6),
                       Vec3(-0.5, -0.5, 0.2)})
-        with([&](WarpParams& p) { p.alpha_x = ax, p.alpha_y = ay, p.wi = glm::normalize(wi); });
+        with([&](WarpParams& p) {
+          S(p, "alpha_x") = ax, S(p, "alpha_y") = ay, V(p, "wi") = glm::normalize(wi);
+        });
   } else if (name == "henyey_greenstein") {
     for (double g : {0.0, 0.3, -0.3, 0.9, -0.9, 0.999, -0.999})
-      with([&](WarpParams& p) { p.g = g; });
+      with([&](WarpParams& p) { S(p, "g") = g; });
   } else if (name == "von_mises_fisher") {
-    for (double k : {0.0, 1e-8, 1.0, 5.0, 1e4}) with([&](WarpParams& p) { p.kappa = k; });
+    for (double k : {0.0, 1e-8, 1.0, 5.0, 1e4}) with([&](WarpParams& p) { S(p, "kappa") = k; });
   } else if (name.starts_with("triangle_")) {
     with([](WarpParams&) {});
-    with([](WarpParams& p) { p.p = {0.3, -2, 1}, p.q = {1.5, 0.4, -0.7}, p.r = {-1, 1, 2}; });
-    with([](WarpParams& p) { p.p = {0, 0, 0}, p.q = {10, 0, 0}, p.r = {-3, 0.01, 0}; });
-    with([](WarpParams& p) { p.p += 1e6, p.q += 1e6, p.r += 1e6; });
+    with([](WarpParams& p) {
+      V(p, "p") = {0.3, -2, 1}, V(p, "q") = {1.5, 0.4, -0.7}, V(p, "r") = {-1, 1, 2};
+    });
+    with([](WarpParams& p) {
+      V(p, "p") = {0, 0, 0}, V(p, "q") = {10, 0, 0}, V(p, "r") = {-3, 0.01, 0};
+    });
+    with([](WarpParams& p) { V(p, "p") += 1e6, V(p, "q") += 1e6, V(p, "r") += 1e6; });
   } else {
-    sets.emplace_back();
+    sets.push_back(FindWarp(name)->defaults());
   }
   return sets;
 }
@@ -98,7 +116,7 @@ std::vector<std::array<double, 4>> Lattice(const std::vector<double>& values, in
 
 /// A triangle far from the origin relative to its size, where float cannot place points on it.
 bool FarTriangle(const WarpParams& p) {
-  return glm::length(p.p) > 1e3 * TriangleGeometry(p).LongestEdge();
+  return glm::length(V(p, "p")) > 1e3 * TriangleGeometry(p).LongestEdge();
 }
 
 /// Barycentrics (b_q, b_r) and the height of x for the triangle of p.
@@ -131,7 +149,8 @@ bool InDomain(const Warp& w, const WarpParams& p, const Vec3& x) {
     case Domain::Triangle: {
       TriangleGeometry t(p);
       double scale =
-          std::max({std::abs(p.p.x), std::abs(p.p.y), std::abs(p.p.z)}) + t.LongestEdge();
+          std::max({std::abs(V(p, "p").x), std::abs(V(p, "p").y), std::abs(V(p, "p").z)}) +
+          t.LongestEdge();
       double tol = 8 * eps * scale / t.LongestEdge();
       Vec3 b = t.Barycentric(x);
       return b.x >= -tol && b.y >= -tol && b.x + b.y <= 1 + tol &&
@@ -291,11 +310,11 @@ double IntegratePdf(const Warp& w, const WarpParams& p) {
       // wi . wm = 0 that misleads Gauss-Kronrod's error estimate in phi: adapt in theta only.
       double width = 1, ratio = 1;
       if (w.name().starts_with("ggx")) {
-        width = std::min(p.alpha_x, p.alpha_y);
-        ratio = std::max(p.alpha_x, p.alpha_y) / width;
+        width = std::min(S(p, "alpha_x"), S(p, "alpha_y"));
+        ratio = std::max(S(p, "alpha_x"), S(p, "alpha_y")) / width;
       }
-      if (w.name() == "henyey_greenstein") width = 1 - std::abs(p.g);
-      if (w.name() == "von_mises_fisher") width = 1 / std::sqrt(std::max(p.kappa, 1.0));
+      if (w.name() == "henyey_greenstein") width = 1 - std::abs(S(p, "g"));
+      if (w.name() == "von_mises_fisher") width = 1 / std::sqrt(std::max(S(p, "kappa"), 1.0));
       int levels = std::clamp(int(std::ceil(std::log2(Pi<double> / 2 / width))) + 4, 4, 24);
       std::vector<double> theta = Graded(0, Pi<double> / 2, levels);
       std::vector<double> lower =
@@ -315,7 +334,7 @@ double IntegratePdf(const Warp& w, const WarpParams& p) {
           theta, 2);
     }
     case Domain::Strip: {
-      double s = w.name() == "rayleigh" ? 1 / std::sqrt(p.rate) : 1 / p.rate;
+      double s = w.name() == "rayleigh" ? 1 / std::sqrt(S(p, "rate")) : 1 / S(p, "rate");
       std::vector<double> y{-s, 0, s / 16, s / 4, s, 2 * s, 4 * s, 8 * s, 16 * s, 40 * s};
       return Quad([&](double x) { return Quad([&](double v) { return pdf(x, v, 0); }, y); }, unit);
     }
@@ -551,9 +570,9 @@ TEST_CASE("triangle barycentrics are non-negative by construction", "[warps]") {
 }
 
 TEST_CASE("triangles offset by 1e6 keep their samples inside", "[warps]") {
-  WarpParams p;
-  p.p = {1e6 - 1, 1e6 - 0.8, -1e6}, p.q = {1e6 + 1, 1e6 - 0.8, -1e6},
-  p.r = {1e6 - 0.2, 1e6 + 0.9, -1e6 + 0.5};
+  WarpParams p = FindWarp("triangle_fold")->defaults();
+  V(p, "p") = {1e6 - 1, 1e6 - 0.8, -1e6}, V(p, "q") = {1e6 + 1, 1e6 - 0.8, -1e6},
+       V(p, "r") = {1e6 - 0.2, 1e6 + 0.9, -1e6 + 0.5};
   for (const char* name : {"triangle_fold", "triangle_barycentric_naive",
                            "triangle_barycentric_sqrt", "triangle_low_distortion"}) {
     const Warp& w = *FindWarp(name);
@@ -568,8 +587,8 @@ TEST_CASE("triangles offset by 1e6 keep their samples inside", "[warps]") {
 TEST_CASE("degenerate triangles are rejected with a clear message", "[warps]") {
   const Warp& w = *FindWarp("triangle_low_distortion");
   auto message = [&](Vec3 a, Vec3 b, Vec3 c) {
-    WarpParams p;
-    p.p = a, p.q = b, p.r = c;
+    WarpParams p = w.defaults();
+    V(p, "p") = a, V(p, "q") = b, V(p, "r") = c;
     return w.validate(p);
   };
   for (std::string m :
@@ -581,13 +600,13 @@ TEST_CASE("degenerate triangles are rejected with a clear message", "[warps]") {
   }
   CHECK(message({0, 0, 0}, {1, 0, 0}, {0.5, 1e-3, 0}) == "");
   CHECK(message({1e6, 1e6, 1e6}, {1e6 + 1, 1e6, 1e6}, {1e6, 1e6 + 1, 1e6}) == "");
-  WarpParams nan;
-  nan.q.x = std::nan("");
+  WarpParams nan = w.defaults();
+  V(nan, "q").x = std::nan("");
   CHECK(w.validate(nan) != "");
 }
 
 TEST_CASE("the naive barycentric map is not uniform, the others are", "[warps]") {
-  WarpParams p;
+  const WarpParams p = FindWarp("triangle_fold")->defaults();
   for (const Warp* w : AllWarps()) {
     if (w->domain() != Domain::Triangle) continue;
     // Mean weight of p over a fine jittered grid: 1/3 for a uniform map, E[u1] = 1/2 for the naive
@@ -617,14 +636,14 @@ TEST_CASE("phase lobes point along +z: mean cosine g (Henyey-Greenstein), coth k
     return sum / n;
   };
   for (double g : {-0.999, -0.9, -0.3, 0.0, 1e-9, 0.3, 0.9, 0.999}) {
-    WarpParams p;
-    p.g = g;
+    WarpParams p = FindWarp("henyey_greenstein")->defaults();
+    S(p, "g") = g;
     INFO("g = " << g);
     CHECK(std::abs(mean_cos(*FindWarp("henyey_greenstein"), p) - g) < 1e-6);
   }
   for (double k : {1e-8, 0.5, 5.0, 1e4}) {
-    WarpParams p;
-    p.kappa = k;
+    WarpParams p = FindWarp("von_mises_fisher")->defaults();
+    S(p, "kappa") = k;
     double expect = k < 1e-4 ? k / 3 : 1 / std::tanh(k) - 1 / k;
     INFO("kappa = " << k);
     CHECK(std::abs(mean_cos(*FindWarp("von_mises_fisher"), p) - expect) < 1e-6);

@@ -1,4 +1,5 @@
-// warpreel list: the warps (domain, uniforms read, parameters and defaults) and the built-in scenes.
+// warpreel list: the warps (domain, uniforms read, parameters and defaults) and the built-in
+// scenes.
 #include <fmt/format.h>
 
 #include "app/commands.h"
@@ -9,10 +10,11 @@ namespace warpreel {
 namespace {
 
 void ListWarps() {
-  WarpParams defaults;
-  fmt::print("{:<28} {:<22} {:>2}  {:<34} {}\n", "warp", "domain", "u", "parameters (default)", "what it does");
+  fmt::print("{:<28} {:<22} {:>2}  {:<34} {}\n", "warp", "domain", "u", "parameters (default)",
+             "what it does");
   for (const Warp* w : AllWarps()) {
     std::string params;
+    const WarpParams defaults = w->defaults();
     for (const ParamSpec& p : w->params()) {
       if (!params.empty()) params += ", ";
       if (p.vector) {
@@ -22,8 +24,8 @@ void ListWarps() {
         params += fmt::format("{}={:g}", p.name, *defaults.Scalar(p.name));
       }
     }
-    fmt::print("{:<28} {:<22} {:>2}  {:<34} {}\n", w->name(), DomainName(w->domain()), w->dimension(),
-               params.empty() ? "-" : params, w->description());
+    fmt::print("{:<28} {:<22} {:>2}  {:<34} {}\n", w->name(), DomainName(w->domain()),
+               w->dimension(), params.empty() ? "-" : params, w->description());
   }
 }
 
@@ -44,7 +46,9 @@ void ListScenes() {
 void AddListCommand(CLI::App& root, CommandRun& run) {
   auto what = std::make_shared<std::string>("all");
   CLI::App* cmd = root.add_subcommand("list", "list the warps and the built-in scenes");
-  cmd->add_option("what", *what, "warps, scenes or all")->check(CLI::IsMember({"warps", "scenes", "all"}))->capture_default_str();
+  cmd->add_option("what", *what, "warps, scenes or all")
+      ->check(CLI::IsMember({"warps", "scenes", "all"}))
+      ->capture_default_str();
   cmd->callback([what, &run] {
     run = [what] {
       if (*what != "scenes") ListWarps();

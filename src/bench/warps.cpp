@@ -228,7 +228,7 @@ Table WarpTable(const Context& context) {
     uf[i] = std::min(float(ud[i]), OneMinusEpsilon<float>);
 
   for (const Warp* warp : AllWarps()) {
-    const WarpParams params;
+    const WarpParams params = warp->defaults();
     const Reference reference = ReferenceOf(warp->name());
     // Denser grids where there are fewer dimensions to cross: about 10^4..10^5 points each
     const int d = warp->dimension();

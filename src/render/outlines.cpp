@@ -1,5 +1,7 @@
 #include "render/outlines.h"
 
+#include "warps/triangle.h"
+
 #include "render/stage_points.h"
 
 namespace warpreel {
@@ -12,8 +14,8 @@ Rgba Faded(Rgba c, float alpha) {
   return c;
 }
 
-void AddPath(const std::vector<Vec3>& world, const Camera& camera, Rgba color, float width, bool closed,
-             DrawList& list, float dash = 0) {
+void AddPath(const std::vector<Vec3>& world, const Camera& camera, Rgba color, float width,
+             bool closed, DrawList& list, float dash = 0) {
   Polyline line;
   line.color = color;
   line.width = width;
@@ -42,16 +44,18 @@ std::vector<std::vector<Vec3>> Limb(const Vec3& d, double min_z) {
   for (int i = 0; i <= 256; ++i) {
     double t = 2 * Pi<double> * i / 256;
     Vec3 p = std::cos(t) * e1 + std::sin(t) * e2;
-    if (p.z >= min_z) runs.back().push_back(p);
-    else if (!runs.back().empty()) runs.emplace_back();
+    if (p.z >= min_z)
+      runs.back().push_back(p);
+    else if (!runs.back().empty())
+      runs.emplace_back();
   }
   return runs;
 }
 
 }  // namespace
 
-void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camera& camera, float alpha, float px,
-                       DrawList& list) {
+void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camera& camera,
+                       float alpha, float px, DrawList& list) {
   if (alpha <= 0.004f) return;
   Rgba c = Faded(kGuide, 0.55f * alpha), faint = Faded(kGuide, 0.22f * alpha);
   float w = 1.6f * px;
@@ -61,20 +65,25 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
       AddPath({{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, camera, c, w, true, list);
       break;
     case Domain::Cube: {
-      for (int z : {-1, 1}) AddPath({{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}}, camera, c, w, true, list);
+      for (int z : {-1, 1})
+        AddPath({{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}}, camera, c, w, true, list);
       for (int x : {-1, 1})
         for (int y : {-1, 1}) AddPath({{x, y, -1}, {x, y, 1}}, camera, c, w, false, list);
       break;
     }
-    case Domain::Disk: AddPath(Circle(0, 1), camera, c, w, true, list); break;
+    case Domain::Disk:
+      AddPath(Circle(0, 1), camera, c, w, true, list);
+      break;
     case Domain::Hemisphere: {
       AddPath(Circle(0, 1), camera, c, w, true, list);
       for (auto& run : Limb(camera.ViewDirection(), 0))
         if (run.size() > 1) AddPath(run, camera, c, w, false, list);
-      for (double z : {0.5, 0.866}) AddPath(Circle(z, std::sqrt(1 - z * z)), camera, faint, w * 0.7f, true, list, 5 * px);
+      for (double z : {0.5, 0.866})
+        AddPath(Circle(z, std::sqrt(1 - z * z)), camera, faint, w * 0.7f, true, list, 5 * px);
       AddPath({{0, 0, 0}, {0, 0, 1.18}}, camera, c, w, false, list);
       Vec2 tip = camera.Project({0, 0, 1.24});
-      list.items.emplace_back(Text{Vec2f(tip), "n", 22 * px, Faded(kGuide, 0.8f * alpha), TextAnchor::Center, false});
+      list.items.emplace_back(
+          Text{Vec2f(tip), "n", 22 * px, Faded(kGuide, 0.8f * alpha), TextAnchor::Center, false});
       break;
     }
     case Domain::Sphere: {
@@ -90,7 +99,8 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
     case Domain::Plane:
       AddPath({{-1.1, 0, 0}, {1.1, 0, 0}}, camera, c, w, false, list);
       AddPath({{0, -1.1, 0}, {0, 1.1, 0}}, camera, c, w, false, list);
-      for (double r : {1.0, 2.0}) AddPath(Circle(0, r / 2.5), camera, faint, w * 0.7f, true, list, 5 * px);
+      for (double r : {1.0, 2.0})
+        AddPath(Circle(0, r / 2.5), camera, faint, w * 0.7f, true, list, 5 * px);
       break;
     case Domain::Space:
       for (int axis = 0; axis < 3; ++axis) {
@@ -99,14 +109,15 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
         AddPath({a, b}, camera, c, w, false, list);
       }
       break;
-    case Domain::Triangle:
-      AddPath({embed(params.p), embed(params.q), embed(params.r)}, camera, c, w, true, list);
-      break;
+    case Domain::Triangle: {
+      const auto [p, q, r] = TriangleVertices(params);
+      AddPath({embed(p), embed(q), embed(r)}, camera, c, w, true, list);
+    } break;
   }
 }
 
-void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const WarpParams& pb, double s,
-                    int resolution, const Camera& camera, float px, DrawList& list) {
+void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const WarpParams& pb,
+                    double s, int resolution, const Camera& camera, float px, DrawList& list) {
   constexpr int kSteps = 96;
   constexpr double kEdge = 1e-3;  // keeps unbounded warps finite at u = 0 and 1
   Rgba color = Faded(kGuide, 0.30f);

@@ -1,5 +1,7 @@
 #include "render/stage_points.h"
 
+#include "warps/triangle.h"
+
 namespace warpreel {
 
 std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params,
@@ -28,8 +30,9 @@ bool IsSpatial(Domain d) {
 
 Embedding::Embedding(const Stage& stage, const WarpParams& params) : domain_(stage.warp->domain()) {
   if (domain_ != Domain::Triangle) return;
-  Vec3 lo = glm::min(params.p, glm::min(params.q, params.r));
-  Vec3 hi = glm::max(params.p, glm::max(params.q, params.r));
+  const auto [p, q, r] = TriangleVertices(params);
+  Vec3 lo = glm::min(p, glm::min(q, r));
+  Vec3 hi = glm::max(p, glm::max(q, r));
   centre_ = (lo + hi) / 2.0;
   double half = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) / 2;
   scale_ = half > 0 ? half : 1.0;

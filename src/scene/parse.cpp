@@ -12,11 +12,13 @@ namespace {
 
 constexpr std::string_view kTopKeys[] = {"title", "points", "stage", "panel", "view", "highlight"};
 constexpr std::string_view kPointKeys[] = {"pattern", "count", "seed", "u"};
-constexpr std::string_view kStageKeys[] = {"warp", "label", "hold", "transition", "precision", "integrand"};
+constexpr std::string_view kStageKeys[] = {"warp",       "label",     "hold",
+                                           "transition", "precision", "integrand"};
 constexpr std::string_view kPanelKeys[] = {"title", "stage", "view"};
-constexpr std::string_view kViewKeys[] = {"elevation", "azimuth", "orbit", "scale", "grid_lines",
-                                          "grid_resolution", "dot_radius", "axes"};
-constexpr std::string_view kHighlightKeys[] = {"ids", "row", "column", "radius_scale", "dim_others"};
+constexpr std::string_view kViewKeys[] = {"elevation",  "azimuth",         "orbit",      "scale",
+                                          "grid_lines", "grid_resolution", "dot_radius", "axes"};
+constexpr std::string_view kHighlightKeys[] = {"ids", "row", "column", "radius_scale",
+                                               "dim_others"};
 constexpr std::string_view kTrackKeys[] = {"keys", "ease"};
 constexpr std::string_view kEasings[] = {"linear", "smooth", "cubic"};
 // A blog animation has a handful of stages; thousands would only make each frame slow to find.
@@ -47,18 +49,21 @@ Vec3 VectorAt(const toml::node& node, std::string_view key) {
 ParamTrack TrackAt(const toml::table& t, std::string_view key) {
   ParamTrack track;
   track.name = std::string(key);
-  for (auto&& [k, v] : t) RejectUnknownKey(k, v, kTrackKeys, fmt::format("the keyframes of {}", key));
+  for (auto&& [k, v] : t)
+    RejectUnknownKey(k, v, kTrackKeys, fmt::format("the keyframes of {}", key));
   const toml::node* keys = t.get("keys");
   if (!keys) FailAt(t.source(), "keyframes of {} need keys = [[t, value], ...]", key);
   for (const toml::node& kv : ArrayAt(*keys, "keys")) {
     const toml::array& pair = ArrayAt(kv, "a keyframe");
-    if (pair.size() != 2) FailAt(kv.source(), "a keyframe is [t, value], not {} numbers", pair.size());
+    if (pair.size() != 2)
+      FailAt(kv.source(), "a keyframe is [t, value], not {} numbers", pair.size());
     Keyframe k{SecondsAt(pair[0], "keyframe time"), NumberAt(pair[1], key)};
     if (!track.keys.empty() && k.t <= track.keys.back().t)
       FailAt(kv.source(), "keyframe times must increase ({} after {})", k.t, track.keys.back().t);
     track.keys.push_back(k);
   }
-  if (track.keys.empty()) FailAt(keys->source(), "keyframes of {} need at least one [t, value]", key);
+  if (track.keys.empty())
+    FailAt(keys->source(), "keyframes of {} need at least one [t, value]", key);
   if (const toml::node* ease = t.get("ease")) {
     const std::string& name = StringAt(*ease, "ease");
     auto it = std::find(std::begin(kEasings), std::end(kEasings), name);
@@ -82,15 +87,19 @@ Stage StageAt(const toml::node& node) {
     FailAt(warp->source(), "unknown warp \"{}\"{}", name, DidYouMean(name, names));
   }
   stage.label = stage.warp->name();
+  stage.params = stage.warp->defaults();
   std::vector<std::string_view> allowed(std::begin(kStageKeys), std::end(kStageKeys));
   for (const ParamSpec& p : stage.warp->params()) allowed.push_back(p.name);
   for (auto&& [k, v] : t) {
     RejectUnknownKey(k, v, allowed, fmt::format("a {} stage", name));
     std::string_view key = k.str();
     if (key == "warp") continue;
-    if (key == "label") stage.label = StringAt(v, key);
-    else if (key == "hold") stage.hold = SecondsAt(v, key);
-    else if (key == "transition") stage.transition = SecondsAt(v, key);
+    if (key == "label")
+      stage.label = StringAt(v, key);
+    else if (key == "hold")
+      stage.hold = SecondsAt(v, key);
+    else if (key == "transition")
+      stage.transition = SecondsAt(v, key);
     else if (key == "precision") {
       const std::string& p = StringAt(v, key);
       if (p != "double" && p != "float")
@@ -106,7 +115,8 @@ Stage StageAt(const toml::node& node) {
       }
       Domain d = stage.warp->domain();
       if (d != Domain::Hemisphere && d != Domain::Sphere)
-        FailAt(v.source(), "an integrand is over directions; {} samples the {}", name, DomainName(d));
+        FailAt(v.source(), "an integrand is over directions; {} samples the {}", name,
+               DomainName(d));
     } else if (Vec3* vec = stage.params.Vector(key)) {
       *vec = VectorAt(v, key);
     } else if (double* x = stage.params.Scalar(key)) {
@@ -142,15 +152,21 @@ Stage StageAt(const toml::node& node) {
 
 std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& owner) {
   std::vector<Stage> stages;
-  if (node.is_table()) FailAt(node.source(), "write [[stage]] (or [[panel.stage]]) with two brackets: stages are a list of tables");
+  if (node.is_table())
+    FailAt(node.source(),
+           "write [[stage]] (or [[panel.stage]]) with two brackets: stages are a list of tables");
   const toml::array& list = ArrayAt(node, "stage");
-  if (list.size() > kMaxStages) FailAt(owner, "{} stages are more than the {} a scene may have", list.size(), kMaxStages);
+  if (list.size() > kMaxStages)
+    FailAt(owner, "{} stages are more than the {} a scene may have", list.size(), kMaxStages);
   for (const toml::node& s : list) stages.push_back(StageAt(s));
-  if (stages.empty()) FailAt(owner, "the stage list is empty; add at least one [[stage]] with a warp");
+  if (stages.empty())
+    FailAt(owner, "the stage list is empty; add at least one [[stage]] with a warp");
   double length = stages[0].hold;
   for (std::size_t i = 1; i < stages.size(); ++i) length += stages[i].transition + stages[i].hold;
   if (length == 0 && stages.size() > 1)
-    FailAt(owner, "every hold and transition is 0, so only the last of the {} stages would be seen; give one a hold",
+    FailAt(owner,
+           "every hold and transition is 0, so only the last of the {} stages would be seen; give "
+           "one a hold",
            stages.size());
   // Keyframe times count from the start of the stage's transition (its hold, for the first)
   for (std::size_t i = 0; i < stages.size(); ++i) {
@@ -178,8 +194,9 @@ void ReadPoints(const toml::table& t, Scene& scene, long max_count) {
       long n = IntegerAt(v, key);
       if (n <= 0) FailAt(v.source(), "count must be at least 1, not {}", n);
       if (n > max_count)
-        FailAt(v.source(), "count = {} is more than {} points (about {:.0f} MB per stage){}", n, max_count,
-               static_cast<double>(n) * 24 / 1e6, max_count < kMaxHugePointCount ? "; pass --allow-huge to insist" : "");
+        FailAt(v.source(), "count = {} is more than {} points (about {:.0f} MB per stage){}", n,
+               max_count, static_cast<double>(n) * 24 / 1e6,
+               max_count < kMaxHugePointCount ? "; pass --allow-huge to insist" : "");
       scene.count = static_cast<int>(n);
     } else if (key == "seed") {
       long s = IntegerAt(v, key);
@@ -188,7 +205,8 @@ void ReadPoints(const toml::table& t, Scene& scene, long max_count) {
     } else if (key == "u") {
       for (const toml::node& row : ArrayAt(v, key)) {
         const toml::array& a = ArrayAt(row, "a point of u");
-        if (a.empty() || a.size() > 4) FailAt(row.source(), "a point of u has 1 to 4 uniforms, not {}", a.size());
+        if (a.empty() || a.size() > 4)
+          FailAt(row.source(), "a point of u has 1 to 4 uniforms, not {}", a.size());
         std::array<double, 4> u{0.5, 0.5, 0.5, 0.5};
         for (std::size_t i = 0; i < a.size(); ++i) {
           double x = NumberAt(a[i], "u");
@@ -202,7 +220,8 @@ void ReadPoints(const toml::table& t, Scene& scene, long max_count) {
     }
   }
   if (scene.pattern == Pattern::Explicit) {
-    if (scene.explicit_u.empty()) FailAt(t.source(), "pattern = \"explicit\" needs u = [[u1, u2], ...]");
+    if (scene.explicit_u.empty())
+      FailAt(t.source(), "pattern = \"explicit\" needs u = [[u1, u2], ...]");
     scene.count = static_cast<int>(scene.explicit_u.size());
   } else if (!scene.explicit_u.empty()) {
     FailAt(t.get("u")->source(), "u is only read with pattern = \"explicit\"");
@@ -219,14 +238,22 @@ void ReadView(const toml::table& t, View& view) {
       if (x < lo || x > hi) FailAt(v.source(), "{} must lie in [{}, {}], not {}", key, lo, hi, x);
       return x;
     };
-    if (key == "elevation") view.elevation_deg = in_range(-90, 90);
-    else if (key == "azimuth") view.azimuth_deg = in_range(-360, 360);
-    else if (key == "orbit") view.orbit_deg_per_s = in_range(-360, 360);
-    else if (key == "scale") view.scale = in_range(0.05, 20);
-    else if (key == "grid_lines") view.grid_lines = BoolAt(v, key);
-    else if (key == "grid_resolution") view.grid_resolution = static_cast<int>(in_range(1, 64));
-    else if (key == "dot_radius") view.dot_radius = in_range(0, 50);
-    else if (key == "axes") view.show_axes = BoolAt(v, key);
+    if (key == "elevation")
+      view.elevation_deg = in_range(-90, 90);
+    else if (key == "azimuth")
+      view.azimuth_deg = in_range(-360, 360);
+    else if (key == "orbit")
+      view.orbit_deg_per_s = in_range(-360, 360);
+    else if (key == "scale")
+      view.scale = in_range(0.05, 20);
+    else if (key == "grid_lines")
+      view.grid_lines = BoolAt(v, key);
+    else if (key == "grid_resolution")
+      view.grid_resolution = static_cast<int>(in_range(1, 64));
+    else if (key == "dot_radius")
+      view.dot_radius = in_range(0, 50);
+    else if (key == "axes")
+      view.show_axes = BoolAt(v, key);
   }
 }
 
@@ -238,7 +265,8 @@ void ReadHighlight(const toml::table& t, Scene& scene) {
     std::string_view key = k.str();
     auto id_at = [&](const toml::node& node, long limit) {
       long i = IntegerAt(node, key);
-      if (i < 0 || i >= limit) FailAt(node.source(), "{} must lie in [0, {}), not {}", key, limit, i);
+      if (i < 0 || i >= limit)
+        FailAt(node.source(), "{} must lie in [0, {}), not {}", key, limit, i);
       return static_cast<int>(i);
     };
     if (key == "ids") {
@@ -263,21 +291,26 @@ void ReadHighlight(const toml::table& t, Scene& scene) {
 
 Panel ChartPanelAt(const toml::table& t);
 
-Scene SceneFromTable(const toml::table& root, const std::string& source, const std::string& name, bool allow_huge) {
+Scene SceneFromTable(const toml::table& root, const std::string& source, const std::string& name,
+                     bool allow_huge) {
   Scene scene;
   scene.name = name;
   scene.source = source;
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
   if (const toml::node* title = root.get("title")) scene.title = StringAt(*title, "title");
-  if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
+  if (const toml::node* points = root.get("points"))
+    ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   const toml::node* stages = root.get("stage");
   const toml::node* panels = root.get("panel");
-  if (stages && panels) FailAt(panels->source(), "a scene has either [[stage]] or [[panel]], not both");
+  if (stages && panels)
+    FailAt(panels->source(), "a scene has either [[stage]] or [[panel]], not both");
   if (!stages && !panels)
-    FailAt(root.source(), "the scene has no [[stage]]; add one with warp = \"square\", for example");
+    FailAt(root.source(),
+           "the scene has no [[stage]]; add one with warp = \"square\", for example");
   if (stages) {
-    scene.panels.push_back({scene.title, StagesAt(*stages, stages->source()), std::nullopt, std::nullopt});
+    scene.panels.push_back(
+        {scene.title, StagesAt(*stages, stages->source()), std::nullopt, std::nullopt});
   } else {
     for (const toml::node& p : ArrayAt(*panels, "panel")) {
       const toml::table& t = TableAt(p, "a panel");
@@ -298,11 +331,13 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       scene.panels.push_back(std::move(panel));
     }
     if (scene.panels.empty()) FailAt(panels->source(), "the panel list is empty");
-    if (scene.panels.size() > 6) FailAt(panels->source(), "at most 6 panels fit a frame, not {}", scene.panels.size());
+    if (scene.panels.size() > 6)
+      FailAt(panels->source(), "at most 6 panels fit a frame, not {}", scene.panels.size());
   }
   scene.dimension = 2;
   for (const Panel& panel : scene.panels)
-    for (const Stage& stage : panel.stages) scene.dimension = std::max(scene.dimension, stage.warp->dimension());
+    for (const Stage& stage : panel.stages)
+      scene.dimension = std::max(scene.dimension, stage.warp->dimension());
   if (const toml::node* h = root.get("highlight")) ReadHighlight(TableAt(*h, "highlight"), scene);
   return scene;
 }

@@ -39,6 +39,7 @@ Panel ChartPanelAt(const toml::table& t) {
   if (e.warp->domain() != Domain::Hemisphere)
     FailAt(warp->source(), "estimators integrate over the hemisphere; {} samples the {}", name,
            DomainName(e.warp->domain()));
+  e.params = e.warp->defaults();
   std::vector<std::string_view> allowed(std::begin(kChartKeys), std::end(kChartKeys));
   for (const ParamSpec& p : e.warp->params()) allowed.push_back(p.name);
   for (auto&& [k, v] : t) {

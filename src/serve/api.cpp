@@ -21,15 +21,9 @@ struct SliderRange {
 };
 
 SliderRange SliderFor(const ParamSpec& spec, double value) {
-  SliderRange s{spec.min, spec.max, false};
-  if (spec.name == "alpha_x" || spec.name == "alpha_y")
-    s = {0.01, 1.5, true};
-  else if (spec.name == "g")
-    s = {-0.99, 0.99, false};
-  else if (spec.name == "kappa")
-    s = {0.1, 1000, true};
-  else if (spec.name == "rate")
-    s = {0.05, 20, true};
+  SliderRange s{spec.min, spec.max, spec.log_scale};
+  if (spec.slider_min != 0 || spec.slider_max != 0)
+    s = {spec.slider_min, spec.slider_max, spec.log_scale};
   else if (!(spec.max - spec.min < 1e6))
     s = {value - 10, value + 10, false};
   // Inside the valid range, and wide enough to reach the scene's own value

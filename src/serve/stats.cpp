@@ -14,9 +14,15 @@ namespace {
 
 // Every parameter at full precision: two settings share a result only when they are equal
 std::string CacheKey(const Warp& warp, const WarpParams& p) {
-  std::string key =
-      fmt::format("{} {} {} {} {} {}", warp.name(), p.rate, p.alpha_x, p.alpha_y, p.g, p.kappa);
-  for (const Vec3& v : {p.p, p.q, p.r, p.wi}) key += fmt::format(" {} {} {}", v.x, v.y, v.z);
+  std::string key(warp.name());
+  for (const ParamSpec& spec : warp.params()) {
+    if (spec.vector) {
+      const Vec3& v = *p.Vector(spec.name);
+      key += fmt::format(" {} {} {}", v.x, v.y, v.z);
+    } else {
+      key += fmt::format(" {}", *p.Scalar(spec.name));
+    }
+  }
   return key;
 }
 

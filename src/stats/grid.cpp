@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "stats/quadrature.h"
+#include "warps/triangle.h"
 
 namespace warpreel {
 namespace {
@@ -26,7 +27,7 @@ GridAxis UnboundedAxis(std::string_view name, GridAxis::Scale scale) {
 /// p -> q when r projects inside it (the histogram then shows the triangle as a scene draws it,
 /// p bottom left), else the longest edge, onto which the opposite vertex always projects inside.
 void SetTriangleFrame(const WarpParams& params, GridMap& map) {
-  const std::array<Vec3, 3> v{params.p, params.q, params.r};
+  const std::array<Vec3, 3> v = TriangleVertices(params);
   int longest = 0;
   for (int i = 1; i < 3; ++i)
     if (glm::length(v[(i + 1) % 3] - v[i]) > glm::length(v[(longest + 1) % 3] - v[longest]))

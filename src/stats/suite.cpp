@@ -10,60 +10,6 @@
 namespace warpreel {
 namespace {
 
-/// A direction at polar angle theta and azimuth phi, in degrees.
-Vec3 Direction(double theta_degrees, double phi_degrees) {
-  double theta = theta_degrees * Pi<double> / 180, phi = phi_degrees * Pi<double> / 180;
-  return SphericalDirection(std::sin(theta), std::cos(theta), phi);
-}
-
-WarpParams Ggx(double alpha_x, double alpha_y) {
-  WarpParams p;
-  p.alpha_x = alpha_x;
-  p.alpha_y = alpha_y;
-  return p;
-}
-
-WarpParams GgxView(double alpha_x, double alpha_y, double theta, double phi) {
-  WarpParams p = Ggx(alpha_x, alpha_y);
-  p.wi = Direction(theta, phi);
-  return p;
-}
-
-/// The settings beyond the defaults each family is tested at.
-std::vector<WarpParams> Variants(std::string_view name) {
-  std::vector<WarpParams> out;
-  auto add = [&](auto set) {
-    WarpParams p;
-    set(p);
-    out.push_back(p);
-  };
-  const std::vector<std::pair<double, double>> alphas = {
-      {0.05, 0.05}, {0.5, 0.5}, {1, 1}, {0.05, 0.6}, {0.8, 0.1}};
-  if (name == "exponential" || name == "rayleigh") {
-    for (double rate : {0.5, 2.0}) add([&](WarpParams& p) { p.rate = rate; });
-  } else if (name.starts_with("triangle_")) {
-    // Skinny (aspect about 25:1) and tilted out of the xy plane
-    add([](WarpParams& p) {
-      p.p = {0, 0, 0};
-      p.q = {2, 0.1, 0.3};
-      p.r = {1.2, 0.1, 0.25};
-    });
-  } else if (name == "ggx_ndf") {
-    for (auto [ax, ay] : alphas) out.push_back(Ggx(ax, ay));
-  } else if (name == "ggx_vndf") {
-    for (auto [ax, ay] : alphas) out.push_back(Ggx(ax, ay));
-    out.push_back(GgxView(0.3, 0.3, 2, 0));     // near the normal
-    out.push_back(GgxView(0.3, 0.3, 80, 0));    // grazing
-    out.push_back(GgxView(0.05, 0.6, 80, 45));  // grazing, anisotropic, off the axes
-    out.push_back(GgxView(0.8, 0.1, 60, 120));
-  } else if (name == "henyey_greenstein") {
-    for (double g : {-0.9, 0.0, 0.3, 0.9}) add([&](WarpParams& p) { p.g = g; });
-  } else if (name == "von_mises_fisher") {
-    for (double kappa : {0.0, 1.0, 10.0, 100.0}) add([&](WarpParams& p) { p.kappa = kappa; });
-  }
-  return out;
-}
-
 /// FNV-1a: a hash that is the same on every platform, unlike std::hash.
 std::uint64_t Fnv1a(std::string_view text) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -82,10 +28,10 @@ std::uint64_t Mix(std::uint64_t z) {
 
 std::vector<CheckCase> CheckCases(std::span<const Warp* const> warps) {
   std::vector<CheckCase> cases;
-  for (const Warp* warp : warps) cases.push_back({warp, WarpParams{}});
+  for (const Warp* warp : warps) cases.push_back({warp, warp->defaults()});
   for (const Warp* warp : warps) {
-    std::set<std::string> seen{DescribeParams(*warp, WarpParams{})};
-    for (const WarpParams& params : Variants(warp->name()))
+    std::set<std::string> seen{DescribeParams(*warp, warp->defaults())};
+    for (const WarpParams& params : warp->check_variants())
       if (seen.insert(DescribeParams(*warp, params)).second) cases.push_back({warp, params});
   }
   return cases;

@@ -11,8 +11,9 @@
 //   static std::array<double, 4> Invert(const Vec3& x, const WarpParams&);
 //   static std::string Validate(const WarpParams&);   (extra checks beyond the ParamSpec ranges)
 //   static constexpr bool kExpectedToFailCheck = true;
-#include <cmath>
+//   static std::vector<WarpParams> CheckVariants(const WarpParams& defaults);  (for `check`)
 #include <fmt/format.h>
+#include <cmath>
 
 #include "warps/warp.h"
 
@@ -28,10 +29,16 @@ class WarpOf final : public Warp {
   std::string_view description() const override { return W::kDescription; }
   Domain domain() const override { return W::kDomain; }
   int dimension() const override { return W::kDimension; }
-  std::span<const ParamSpec> params() const override { return {W::kParams.data(), W::kParams.size()}; }
+  std::span<const ParamSpec> params() const override {
+    return {W::kParams.data(), W::kParams.size()};
+  }
   bool expected_to_fail_check() const override {
     if constexpr (requires { W::kExpectedToFailCheck; }) return W::kExpectedToFailCheck;
     return false;
+  }
+  std::vector<WarpParams> check_variants() const override {
+    if constexpr (requires { W::CheckVariants(defaults()); }) return W::CheckVariants(defaults());
+    return {};
   }
   Vec3 sample(std::span<const double> u, const WarpParams& params) const override {
     return W::template Sample<double>(u.data(), params);
@@ -40,8 +47,13 @@ class WarpOf final : public Warp {
     return W::template Sample<float>(u.data(), params);
   }
   double pdf(const Vec3& x, const WarpParams& params) const override { return W::Pdf(x, params); }
-  bool invertible() const override { return requires(const Vec3& x, const WarpParams& p) { W::Invert(x, p); }; }
-  std::optional<std::array<double, 4>> invert(const Vec3& x, const WarpParams& params) const override {
+  bool invertible() const override {
+    return requires(const Vec3& x, const WarpParams& p) {
+      W::Invert(x, p);
+    };
+  }
+  std::optional<std::array<double, 4>> invert(const Vec3& x,
+                                              const WarpParams& params) const override {
     if constexpr (requires { W::Invert(x, params); }) return W::Invert(x, params);
     return std::nullopt;
   }

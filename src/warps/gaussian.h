@@ -69,8 +69,28 @@ T ClampNormalUniform(T u) {
   return std::max(u, T(std::numeric_limits<float>::min()));
 }
 
-inline constexpr std::array<ParamSpec, 1> kRateParams{
-    {{"rate", false, 1e-6, 1e6, false, false, "rate lambda of the exponential variate"}}};
+inline constexpr std::array<ParamSpec, 1> kRateParams{{{"rate",
+                                                        false,
+                                                        1e-6,
+                                                        1e6,
+                                                        false,
+                                                        false,
+                                                        "rate lambda of the exponential variate",
+                                                        {1.0},
+                                                        0.05,
+                                                        20,
+                                                        true}}};
+inline constexpr int kRateSlot = ScalarSlot(kRateParams, "rate");
+
+/// The rates `warpreel check` tests besides the default.
+inline std::vector<WarpParams> RateVariants(const WarpParams& defaults) {
+  std::vector<WarpParams> out;
+  for (double rate : {0.5, 2.0}) {
+    out.push_back(defaults);
+    out.back().scalar(kRateSlot) = rate;
+  }
+  return out;
+}
 
 struct Exponential {
   static constexpr std::string_view kName = "exponential";
@@ -79,15 +99,16 @@ struct Exponential {
   static constexpr Domain kDomain = Domain::Strip;
   static constexpr int kDimension = 2;
   static constexpr auto kParams = kRateParams;
+  static std::vector<WarpParams> CheckVariants(const WarpParams& d) { return RateVariants(d); }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    return {u[0], SampleExponential(u[1], T(params.rate)), T(0)};
+    return {u[0], SampleExponential(u[1], T(params.scalar(kRateSlot))), T(0)};
   }
   static double Pdf(const Vec3& x, const WarpParams& params) {
-    return x.x >= 0 && x.x < 1 ? ExponentialPdf(x.y, params.rate) : 0.0;
+    return x.x >= 0 && x.x < 1 ? ExponentialPdf(x.y, params.scalar(kRateSlot)) : 0.0;
   }
   static std::array<double, 4> Invert(const Vec3& x, const WarpParams& params) {
-    return {x.x, InvertExponentialSample(x.y, params.rate), 0, 0};
+    return {x.x, InvertExponentialSample(x.y, params.scalar(kRateSlot)), 0, 0};
   }
 };
 
@@ -98,15 +119,16 @@ struct Rayleigh {
   static constexpr Domain kDomain = Domain::Strip;
   static constexpr int kDimension = 2;
   static constexpr auto kParams = kRateParams;
+  static std::vector<WarpParams> CheckVariants(const WarpParams& d) { return RateVariants(d); }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    return {u[0], SampleRayleigh(u[1], T(params.rate)), T(0)};
+    return {u[0], SampleRayleigh(u[1], T(params.scalar(kRateSlot))), T(0)};
   }
   static double Pdf(const Vec3& x, const WarpParams& params) {
-    return x.x >= 0 && x.x < 1 ? RayleighPdf(x.y, params.rate) : 0.0;
+    return x.x >= 0 && x.x < 1 ? RayleighPdf(x.y, params.scalar(kRateSlot)) : 0.0;
   }
   static std::array<double, 4> Invert(const Vec3& x, const WarpParams& params) {
-    return {x.x, InvertRayleighSample(x.y, params.rate), 0, 0};
+    return {x.x, InvertRayleighSample(x.y, params.scalar(kRateSlot)), 0, 0};
   }
 };
 

@@ -149,8 +149,22 @@ inline Vec2 InvertTrowbridgeReitzVisibleSample(const Vec3& wi, const Vec3& wm, d
           std::clamp(u2, 0.0, OneMinusEpsilon<double>)};
 }
 
-inline constexpr ParamSpec kAlphaX{"alpha_x", false, 1e-6, 10, false, false, "roughness along x"};
-inline constexpr ParamSpec kAlphaY{"alpha_y", false, 1e-6, 10, false, false, "roughness along y"};
+inline constexpr ParamSpec kAlphaX{"alpha_x",           false, 1e-6, 10,  false, false,
+                                   "roughness along x", {0.3}, 0.01, 1.5, true};
+inline constexpr ParamSpec kAlphaY{"alpha_y",           false, 1e-6, 10,  false, false,
+                                   "roughness along y", {0.3}, 0.01, 1.5, true};
+/// Both GGX warps read the roughnesses at these slots
+inline constexpr int kAlphaXSlot = 0, kAlphaYSlot = 1;
+
+/// Roughnesses `warpreel check` tests, isotropic and anisotropic.
+inline std::vector<WarpParams> RoughnessVariants(const WarpParams& defaults) {
+  std::vector<WarpParams> out;
+  for (auto [ax, ay] : {std::pair{0.05, 0.05}, {0.5, 0.5}, {1.0, 1.0}, {0.05, 0.6}, {0.8, 0.1}}) {
+    out.push_back(defaults);
+    out.back().scalar(kAlphaXSlot) = ax, out.back().scalar(kAlphaYSlot) = ay;
+  }
+  return out;
+}
 
 struct GgxNdf {
   static constexpr std::string_view kName = "ggx_ndf";
@@ -160,15 +174,20 @@ struct GgxNdf {
   static constexpr Domain kDomain = Domain::Hemisphere;
   static constexpr int kDimension = 2;
   static constexpr std::array<ParamSpec, 2> kParams{kAlphaX, kAlphaY};
+  static_assert(ScalarSlot(kParams, "alpha_x") == kAlphaXSlot &&
+                ScalarSlot(kParams, "alpha_y") == kAlphaYSlot);
+  static std::vector<WarpParams> CheckVariants(const WarpParams& d) { return RoughnessVariants(d); }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    return TrowbridgeReitz<T>{T(params.alpha_x), T(params.alpha_y)}.SampleWm(Vec2T<T>(u[0], u[1]));
+    return TrowbridgeReitz<T>{T(params.scalar(kAlphaXSlot)), T(params.scalar(kAlphaYSlot))}
+        .SampleWm(Vec2T<T>(u[0], u[1]));
   }
   static double Pdf(const Vec3& wm, const WarpParams& params) {
-    return TrowbridgeReitzPdf(wm, params.alpha_x, params.alpha_y);
+    return TrowbridgeReitzPdf(wm, params.scalar(kAlphaXSlot), params.scalar(kAlphaYSlot));
   }
   static std::array<double, 4> Invert(const Vec3& wm, const WarpParams& params) {
-    Vec2 u = InvertTrowbridgeReitzSample(wm, params.alpha_x, params.alpha_y);
+    Vec2 u =
+        InvertTrowbridgeReitzSample(wm, params.scalar(kAlphaXSlot), params.scalar(kAlphaYSlot));
     return {u.x, u.y, 0, 0};
   }
 };
@@ -180,30 +199,57 @@ struct GgxVndf {
       "pdf G1(wi) max(0, wi.m) D(m) / wi.z per steradian";
   static constexpr Domain kDomain = Domain::Hemisphere;
   static constexpr int kDimension = 2;
-  static constexpr std::array<ParamSpec, 3> kParams{
-      kAlphaX, kAlphaY,
-      ParamSpec{"wi", true, -1e300, 1e300, false, false, "view direction, z > 0 (normalized)"}};
+  static constexpr std::array<ParamSpec, 3> kParams{kAlphaX, kAlphaY,
+                                                    ParamSpec{"wi",
+                                                              true,
+                                                              -1e300,
+                                                              1e300,
+                                                              false,
+                                                              false,
+                                                              "view direction, z > 0 (normalized)",
+                                                              {0.6, 0.0, 0.8}}};
+  static_assert(ScalarSlot(kParams, "alpha_x") == kAlphaXSlot &&
+                ScalarSlot(kParams, "alpha_y") == kAlphaYSlot);
+  static constexpr int kWi = VectorSlot(kParams, "wi");
+  /// The roughnesses, then views near the normal, grazing, grazing off the axes, anisotropic
+  static std::vector<WarpParams> CheckVariants(const WarpParams& defaults) {
+    std::vector<WarpParams> out = RoughnessVariants(defaults);
+    auto view = [&](double ax, double ay, double theta_deg, double phi_deg) {
+      double theta = theta_deg * Pi<double> / 180, phi = phi_deg * Pi<double> / 180;
+      out.push_back(defaults);
+      out.back().scalar(kAlphaXSlot) = ax, out.back().scalar(kAlphaYSlot) = ay;
+      out.back().vector(kWi) = SphericalDirection(std::sin(theta), std::cos(theta), phi);
+    };
+    view(0.3, 0.3, 2, 0);
+    view(0.3, 0.3, 80, 0);
+    view(0.05, 0.6, 80, 45);
+    view(0.8, 0.1, 60, 120);
+    return out;
+  }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    Vec3T<T> wi = glm::normalize(Vec3T<T>(params.wi));
-    return TrowbridgeReitz<T>{T(params.alpha_x), T(params.alpha_y)}.SampleVisibleWm(
-        wi, Vec2T<T>(u[0], u[1]));
+    Vec3T<T> wi = glm::normalize(Vec3T<T>(params.vector(kWi)));
+    return TrowbridgeReitz<T>{T(params.scalar(kAlphaXSlot)), T(params.scalar(kAlphaYSlot))}
+        .SampleVisibleWm(wi, Vec2T<T>(u[0], u[1]));
   }
   static double Pdf(const Vec3& wm, const WarpParams& params) {
-    return TrowbridgeReitzVisiblePdf(glm::normalize(params.wi), wm, params.alpha_x, params.alpha_y);
+    return TrowbridgeReitzVisiblePdf(glm::normalize(params.vector(kWi)), wm,
+                                     params.scalar(kAlphaXSlot), params.scalar(kAlphaYSlot));
   }
   static std::array<double, 4> Invert(const Vec3& wm, const WarpParams& params) {
-    Vec2 u = InvertTrowbridgeReitzVisibleSample(glm::normalize(params.wi), wm, params.alpha_x,
-                                                params.alpha_y);
+    Vec2 u =
+        InvertTrowbridgeReitzVisibleSample(glm::normalize(params.vector(kWi)), wm,
+                                           params.scalar(kAlphaXSlot), params.scalar(kAlphaYSlot));
     return {u.x, u.y, 0, 0};
   }
   static std::string Validate(const WarpParams& params) {
     // Bounded above too: normalizing (0, 0, 1e300) overflows to a zero vector (1e20 in float)
-    double len = glm::length(params.wi);
-    if (!(len > 1e-9 && len < 1e9) || !(params.wi.z > 0))
+    double len = glm::length(params.vector(kWi));
+    if (!(len > 1e-9 && len < 1e9) || !(params.vector(kWi).z > 0))
       return fmt::format(
-          "wi = ({}, {}, {}) must be a direction above the surface (wi.z > 0), of length 1e-9 to 1e9",
-          params.wi.x, params.wi.y, params.wi.z);
+          "wi = ({}, {}, {}) must be a direction above the surface (wi.z > 0), of length 1e-9 to "
+          "1e9",
+          params.vector(kWi).x, params.vector(kWi).y, params.vector(kWi).z);
     return {};
   }
 };

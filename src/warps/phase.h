@@ -85,16 +85,22 @@ struct HenyeyGreenstein {
   static constexpr Domain kDomain = Domain::Sphere;
   static constexpr int kDimension = 2;
   static constexpr std::array<ParamSpec, 1> kParams{
-      {{"g", false, -1, 1, true, true, "asymmetry: mean cosine, > 0 forward"}}};
+      {{"g", false, -1, 1, true, true, "asymmetry: mean cosine, > 0 forward", {0.0}, -0.99, 0.99}}};
+  static constexpr int kG = ScalarSlot(kParams, "g");
+  static std::vector<WarpParams> CheckVariants(const WarpParams& defaults) {
+    std::vector<WarpParams> out;
+    for (double g : {-0.9, 0.0, 0.3, 0.9}) out.push_back(defaults), out.back().scalar(kG) = g;
+    return out;
+  }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    return SampleHenyeyGreenstein(Vec2T<T>(u[0], u[1]), T(params.g));
+    return SampleHenyeyGreenstein(Vec2T<T>(u[0], u[1]), T(params.scalar(kG)));
   }
   static double Pdf(const Vec3& w, const WarpParams& params) {
-    return HenyeyGreensteinPdf(w, params.g);
+    return HenyeyGreensteinPdf(w, params.scalar(kG));
   }
   static std::array<double, 4> Invert(const Vec3& w, const WarpParams& params) {
-    Vec2 u = InvertHenyeyGreensteinSample(w, params.g);
+    Vec2 u = InvertHenyeyGreensteinSample(w, params.scalar(kG));
     return {u.x, u.y, 0, 0};
   }
 };
@@ -106,17 +112,32 @@ struct VonMisesFisher {
       "steradian";
   static constexpr Domain kDomain = Domain::Sphere;
   static constexpr int kDimension = 2;
-  static constexpr std::array<ParamSpec, 1> kParams{
-      {{"kappa", false, 0, 1e6, false, false, "concentration, 0 = uniform"}}};
+  static constexpr std::array<ParamSpec, 1> kParams{{{"kappa",
+                                                      false,
+                                                      0,
+                                                      1e6,
+                                                      false,
+                                                      false,
+                                                      "concentration, 0 = uniform",
+                                                      {5.0},
+                                                      0.1,
+                                                      1000,
+                                                      true}}};
+  static constexpr int kKappa = ScalarSlot(kParams, "kappa");
+  static std::vector<WarpParams> CheckVariants(const WarpParams& defaults) {
+    std::vector<WarpParams> out;
+    for (double k : {0.0, 1.0, 10.0, 100.0}) out.push_back(defaults), out.back().scalar(kKappa) = k;
+    return out;
+  }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    return SampleVonMisesFisher(Vec2T<T>(u[0], u[1]), T(params.kappa));
+    return SampleVonMisesFisher(Vec2T<T>(u[0], u[1]), T(params.scalar(kKappa)));
   }
   static double Pdf(const Vec3& w, const WarpParams& params) {
-    return VonMisesFisherPdf(w, params.kappa);
+    return VonMisesFisherPdf(w, params.scalar(kKappa));
   }
   static std::array<double, 4> Invert(const Vec3& w, const WarpParams& params) {
-    Vec2 u = InvertVonMisesFisherSample(w, params.kappa);
+    Vec2 u = InvertVonMisesFisherSample(w, params.scalar(kKappa));
     return {u.x, u.y, 0, 0};
   }
 };

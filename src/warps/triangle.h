@@ -69,11 +69,25 @@ inline Vec2 InvertTriangleLowDistortionSample(Vec2 b) {
   return {2 * b0, b0 + b1};
 }
 
+inline constexpr std::array<ParamSpec, 3> kTriangleParams{
+    {{"p", true, -1e300, 1e300, false, false, "first vertex", {-1.0, -0.8, 0.0}},
+     {"q", true, -1e300, 1e300, false, false, "second vertex", {1.0, -0.8, 0.0}},
+     {"r", true, -1e300, 1e300, false, false, "third vertex", {-0.2, 0.9, 0.0}}}};
+inline constexpr int kP = VectorSlot(kTriangleParams, "p"), kQ = VectorSlot(kTriangleParams, "q"),
+                     kR = VectorSlot(kTriangleParams, "r");
+/// The vertices p, q, r of a stage on the triangle domain.
+inline std::array<Vec3, 3> TriangleVertices(const WarpParams& params) {
+  return {params.vector(kP), params.vector(kQ), params.vector(kR)};
+}
+
 /// The triangle of a stage: vertices, edges from p, and the plane's normal n = e1 x e2 (|n| = 2A).
 struct TriangleGeometry {
   Vec3 p, e1, e2, n;
   explicit TriangleGeometry(const WarpParams& params)
-      : p(params.p), e1(params.q - params.p), e2(params.r - params.p), n(glm::cross(e1, e2)) {}
+      : p(params.vector(kP)),
+        e1(params.vector(kQ) - params.vector(kP)),
+        e2(params.vector(kR) - params.vector(kP)),
+        n(glm::cross(e1, e2)) {}
   double Area() const { return glm::length(n) / 2; }
   double LongestEdge() const {
     return std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
@@ -120,22 +134,18 @@ inline std::string ValidateTriangle(const WarpParams& params) {
     return fmt::format(
         "triangle p = ({}, {}, {}), q = ({}, {}, {}), r = ({}, {}, {}) is degenerate (collinear or "
         "repeated vertices): its area {:.3g} is below 5e-8 times its longest edge squared ({:.3g})",
-        params.p.x, params.p.y, params.p.z, params.q.x, params.q.y, params.q.z, params.r.x,
-        params.r.y, params.r.z, t.Area(), edge * edge);
+        params.vector(kP).x, params.vector(kP).y, params.vector(kP).z, params.vector(kQ).x,
+        params.vector(kQ).y, params.vector(kQ).z, params.vector(kR).x, params.vector(kR).y,
+        params.vector(kR).z, t.Area(), edge * edge);
   return {};
 }
 
 /// World point p + b_q (q - p) + b_r (r - p), edges formed in double (exact for nearby vertices).
 template <typename T>
 Vec3T<T> TrianglePoint(Vec3T<T> b, const WarpParams& params) {
-  Vec3T<T> e1(params.q - params.p), e2(params.r - params.p);
-  return Vec3T<T>(params.p) + b.y * e1 + b.z * e2;
+  Vec3T<T> e1(params.vector(kQ) - params.vector(kP)), e2(params.vector(kR) - params.vector(kP));
+  return Vec3T<T>(params.vector(kP)) + b.y * e1 + b.z * e2;
 }
-
-inline constexpr std::array<ParamSpec, 3> kTriangleParams{
-    {{"p", true, -1e300, 1e300, false, false, "first vertex"},
-     {"q", true, -1e300, 1e300, false, false, "second vertex"},
-     {"r", true, -1e300, 1e300, false, false, "third vertex"}}};
 
 /// The shared part of the four triangle warps; Map supplies the barycentric map and its inverse.
 template <typename Map>
@@ -154,6 +164,13 @@ struct TriangleWarp {
     return TriangleGeometry(params).Invert(x, Map::InvertBarycentric);
   }
   static std::string Validate(const WarpParams& params) { return ValidateTriangle(params); }
+  /// Skinny (aspect about 25:1) and tilted out of the xy plane
+  static std::vector<WarpParams> CheckVariants(WarpParams p) {
+    p.vector(kP) = {0, 0, 0};
+    p.vector(kQ) = {2, 0.1, 0.3};
+    p.vector(kR) = {1.2, 0.1, 0.25};
+    return {p};
+  }
 };
 
 struct TriangleFold : TriangleWarp<TriangleFold> {

@@ -1,8 +1,9 @@
 #include "warps/warp.h"
 
+#include <fmt/format.h>
+#include <cassert>
 #include <cmath>
 #include <utility>
-#include <fmt/format.h>
 
 #include "warps/adapter.h"
 
@@ -10,15 +11,24 @@ namespace warpreel {
 
 std::string_view DomainName(Domain d) {
   switch (d) {
-    case Domain::Square: return "square [0,1)^2";
-    case Domain::Cube: return "cube [0,1)^3";
-    case Domain::Disk: return "unit disk";
-    case Domain::Hemisphere: return "hemisphere";
-    case Domain::Sphere: return "sphere";
-    case Domain::Strip: return "strip [0,1) x [0,inf)";
-    case Domain::Plane: return "R^2";
-    case Domain::Space: return "R^3";
-    case Domain::Triangle: return "triangle p q r";
+    case Domain::Square:
+      return "square [0,1)^2";
+    case Domain::Cube:
+      return "cube [0,1)^3";
+    case Domain::Disk:
+      return "unit disk";
+    case Domain::Hemisphere:
+      return "hemisphere";
+    case Domain::Sphere:
+      return "sphere";
+    case Domain::Strip:
+      return "strip [0,1) x [0,inf)";
+    case Domain::Plane:
+      return "R^2";
+    case Domain::Space:
+      return "R^3";
+    case Domain::Triangle:
+      return "triangle p q r";
   }
   return "?";
 }
@@ -26,10 +36,13 @@ std::string_view DomainName(Domain d) {
 Measure DomainMeasure(Domain d) {
   switch (d) {
     case Domain::Hemisphere:
-    case Domain::Sphere: return Measure::SolidAngle;
+    case Domain::Sphere:
+      return Measure::SolidAngle;
     case Domain::Cube:
-    case Domain::Space: return Measure::Volume;
-    default: return Measure::Area;
+    case Domain::Space:
+      return Measure::Volume;
+    default:
+      return Measure::Area;
   }
 }
 
@@ -39,8 +52,23 @@ int DomainDimension(Domain d) {
     case Domain::Hemisphere:
     case Domain::Sphere:
     case Domain::Space:
-    case Domain::Triangle: return 3;
-    default: return 2;
+    case Domain::Triangle:
+      return 3;
+    default:
+      return 2;
+  }
+}
+
+WarpParams::WarpParams(std::span<const ParamSpec> specs) : specs_(specs) {
+  int scalars = 0, vectors = 0;
+  for (const ParamSpec& spec : specs) {
+    if (spec.vector) {
+      assert(vectors < kMaxVectors);
+      vectors_[vectors++] = Vec3(spec.initial[0], spec.initial[1], spec.initial[2]);
+    } else {
+      assert(scalars < kMaxScalars);
+      scalars_[scalars++] = spec.initial[0];
+    }
   }
 }
 
@@ -48,22 +76,15 @@ double* WarpParams::Scalar(std::string_view name) {
   return const_cast<double*>(std::as_const(*this).Scalar(name));
 }
 const double* WarpParams::Scalar(std::string_view name) const {
-  if (name == "rate") return &rate;
-  if (name == "alpha_x") return &alpha_x;
-  if (name == "alpha_y") return &alpha_y;
-  if (name == "g") return &g;
-  if (name == "kappa") return &kappa;
-  return nullptr;
+  int slot = ScalarSlot(specs_, name);
+  return slot < 0 ? nullptr : &scalars_[slot];
 }
 Vec3* WarpParams::Vector(std::string_view name) {
   return const_cast<Vec3*>(std::as_const(*this).Vector(name));
 }
 const Vec3* WarpParams::Vector(std::string_view name) const {
-  if (name == "p") return &p;
-  if (name == "q") return &q;
-  if (name == "r") return &r;
-  if (name == "wi") return &wi;
-  return nullptr;
+  int slot = VectorSlot(specs_, name);
+  return slot < 0 ? nullptr : &vectors_[slot];
 }
 
 std::string ValidateParamRanges(std::span<const ParamSpec> specs, const WarpParams& params) {

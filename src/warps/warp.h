@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "math/vecmath.h"
 
@@ -33,15 +34,37 @@ Measure DomainMeasure(Domain d);
 /// Number of coordinates of a sample: 2 for planar domains, 3 otherwise.
 int DomainDimension(Domain d);
 
-/// Every parameter any warp takes. A warp reads only the ones its ParamSpec lists.
-struct WarpParams {
-  double rate = 1.0;     ///< exponential / rayleigh rate lambda
-  double alpha_x = 0.3;  ///< GGX roughness along x
-  double alpha_y = 0.3;  ///< GGX roughness along y
-  double g = 0.0;        ///< Henyey-Greenstein asymmetry, in (-1, 1)
-  double kappa = 5.0;    ///< von Mises-Fisher concentration, >= 0
-  Vec3 p{-1.0, -0.8, 0.0}, q{1.0, -0.8, 0.0}, r{-0.2, 0.9, 0.0};  ///< triangle vertices
-  Vec3 wi{0.6, 0.0, 0.8};                                         ///< GGX VNDF view direction
+/// A parameter a warp declares. Everything that reads or sets parameters (the scene loader,
+/// `--set`, keyframes, validation, `serve`'s sliders, `list`, the CSV) reads this, never a name.
+struct ParamSpec {
+  std::string_view name;
+  bool vector = false;  ///< a Vec3 (triangle vertices, wi) rather than a scalar
+  double min = -1e300, max = 1e300;
+  bool min_open = false, max_open = false;  ///< whether the bounds themselves are excluded
+  std::string_view doc;
+  std::array<double, 3> initial{};  ///< the default value (a scalar's is initial[0])
+  /// The practical part of the valid range, for a slider; both 0: the valid range if it is
+  /// finite, else 10 either side of the value.
+  double slider_min = 0, slider_max = 0;
+  bool log_scale = false;  ///< a slider moves its logarithm (roughness, concentration, rate)
+};
+
+/// A warp's parameter values, in the order of its ParamSpec list: scalars in one array, vectors
+/// in another. A warp reads its own through constant slots (ScalarSlot, VectorSlot), the rest of
+/// the program by name.
+class WarpParams {
+ public:
+  static constexpr int kMaxScalars = 32, kMaxVectors = 4;
+
+  WarpParams() = default;  ///< a warp without parameters
+  /// The defaults of these specs (which must outlive the object, as a warp's do).
+  explicit WarpParams(std::span<const ParamSpec> specs);
+
+  double scalar(int slot) const { return scalars_[slot]; }
+  const Vec3& vector(int slot) const { return vectors_[slot]; }
+  double& scalar(int slot) { return scalars_[slot]; }
+  Vec3& vector(int slot) { return vectors_[slot]; }
+  std::span<const ParamSpec> specs() const { return specs_; }
 
   /// The scalar parameter of that name, or nullptr.
   double* Scalar(std::string_view name);
@@ -49,16 +72,38 @@ struct WarpParams {
   /// The vector parameter of that name, or nullptr.
   Vec3* Vector(std::string_view name);
   const Vec3* Vector(std::string_view name) const;
+
+  friend bool operator==(const WarpParams& a, const WarpParams& b) {
+    return a.scalars_ == b.scalars_ && a.vectors_ == b.vectors_;
+  }
+
+ private:
+  std::span<const ParamSpec> specs_;
+  std::array<double, kMaxScalars> scalars_{};
+  std::array<Vec3, kMaxVectors> vectors_{};
 };
 
-/// A parameter a warp reads, with its valid range (for validation and `warpreel list`).
-struct ParamSpec {
-  std::string_view name;
-  bool vector = false;  ///< a Vec3 (triangle vertices, wi) rather than a scalar
-  double min = -1e300, max = 1e300;
-  bool min_open = false, max_open = false;  ///< whether the bounds themselves are excluded
-  std::string_view doc;
-};
+/// The slot of the scalar parameter `name` among specs (-1 when there is none): the index a warp
+/// reads it at, params.scalar(slot), worked out at compile time for a built-in warp.
+constexpr int ScalarSlot(std::span<const ParamSpec> specs, std::string_view name) {
+  int slot = 0;
+  for (const ParamSpec& spec : specs) {
+    if (spec.vector) continue;
+    if (spec.name == name) return slot;
+    ++slot;
+  }
+  return -1;
+}
+/// Likewise for a vector parameter, params.vector(slot).
+constexpr int VectorSlot(std::span<const ParamSpec> specs, std::string_view name) {
+  int slot = 0;
+  for (const ParamSpec& spec : specs) {
+    if (!spec.vector) continue;
+    if (spec.name == name) return slot;
+    ++slot;
+  }
+  return -1;
+}
 
 class Warp {
  public:
@@ -71,9 +116,13 @@ class Warp {
   /// How many uniforms the warp reads (2, 3 or 4).
   virtual int dimension() const = 0;
   virtual std::span<const ParamSpec> params() const = 0;
+  /// The declared defaults of params().
+  WarpParams defaults() const { return WarpParams(params()); }
   /// True for warps that do not sample the pdf they claim: triangle_barycentric_naive's pdf() is
   /// the uniform 1/A a reader would assume, and `warpreel check` is expected to reject it.
   virtual bool expected_to_fail_check() const = 0;
+  /// Settings besides the defaults that `warpreel check` tests (roughnesses, asymmetries).
+  virtual std::vector<WarpParams> check_variants() const = 0;
 
   /// Sample: u holds at least dimension() values in [0, 1).
   virtual Vec3 sample(std::span<const double> u, const WarpParams& params) const = 0;
