@@ -133,6 +133,14 @@ class Warp {
   virtual std::optional<std::array<double, 4>> invert(const Vec3& x,
                                                       const WarpParams& params) const = 0;
   virtual bool invertible() const = 0;
+  /// The columns dx/du_i (i < dimension(), at most 3) of the map's Jacobian at u, exact where
+  /// the warp can give them (built-in warps, by dual numbers); nullopt where it cannot, and the
+  /// derivatives are then taken by differences of sample() (stats/jacobian.h).
+  virtual std::optional<std::array<Vec3, 3>> derivatives(std::span<const double> u,
+                                                        const WarpParams& params) const {
+    (void)u, (void)params;
+    return std::nullopt;
+  }
   /// An empty string when params are valid for this warp, else what is wrong.
   virtual std::string validate(const WarpParams& params) const = 0;
 };
