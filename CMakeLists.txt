@@ -18,6 +18,7 @@ pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
   libavcodec libavformat libavutil libswscale libavfilter)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -59,14 +60,14 @@ if(NOT WARPREEL_SANITIZE)
 endif()
 
 file(GLOB_RECURSE WARPREEL_ENGINE_SOURCES CONFIGURE_DEPENDS
-  src/math/*.cpp src/warps/*.cpp src/stats/*.cpp src/scene/*.cpp src/anim/*.cpp
+  src/math/*.cpp src/warps/*.cpp src/formula/*.cpp src/stats/*.cpp src/scene/*.cpp src/anim/*.cpp
   src/render/*.cpp)
 add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN_CPP}
   src/encode/loader.cpp src/encode/names.cpp)
 target_include_directories(warpreel_engine PUBLIC src)
 target_link_libraries(warpreel_engine
   PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG ZLIB::ZLIB)
+  PRIVATE PkgConfig::MUPARSER PkgConfig::CAIRO PkgConfig::FONTCONFIG ZLIB::ZLIB)
 add_dependencies(warpreel_engine warpreel_encode)
 
 # `warpreel serve`'s server and `warpreel bench`'s measurements, each a library of its own that
@@ -132,13 +133,14 @@ if(WARPREEL_FUZZ)
     message(FATAL_ERROR "WARPREEL_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
   endif()
   file(GLOB WARPREEL_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS
-    src/math/*.cpp src/warps/*.cpp src/scene/*.cpp src/anim/*.cpp src/stats/*.cpp)
+    src/math/*.cpp src/warps/*.cpp src/formula/*.cpp src/scene/*.cpp src/anim/*.cpp src/stats/*.cpp)
   set(WARPREEL_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_library(warpreel_fuzz_core STATIC ${WARPREEL_FUZZ_CORE_SOURCES} ${WARPREEL_BUILTIN_CPP})
   target_include_directories(warpreel_fuzz_core PUBLIC src)
   target_compile_definitions(warpreel_fuzz_core PUBLIC TOML_HEADER_ONLY=1)
   target_compile_options(warpreel_fuzz_core PUBLIC ${WARPREEL_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
-  target_link_libraries(warpreel_fuzz_core PUBLIC glm::glm fmt::fmt Boost::headers Threads::Threads)
+  target_link_libraries(warpreel_fuzz_core PUBLIC glm::glm fmt::fmt Boost::headers Threads::Threads
+    PkgConfig::MUPARSER)
   foreach(fuzz_target fuzz_scene fuzz_set)
     add_executable(${fuzz_target} tests/fuzz/${fuzz_target}.cpp)
     target_include_directories(${fuzz_target} PRIVATE tests)

@@ -8,21 +8,27 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cli.h"
 #include "encode/probe.h"
+#include "math/vecmath.h"
 
 using namespace warpreel;
 using namespace warpreel::test;
 
 TEST_CASE("render writes a draft MP4 whose frames and duration are the timeline's", "[cli]") {
   TempDir dir("render");
-  CommandResult r = RunWarpreel("render cosine_hemisphere --quality draft --size 320x240 --quiet -o teaser.mp4", dir.path);
+  CommandResult r = RunWarpreel(
+      "render cosine_hemisphere --quality draft --size 320x240 --quiet -o teaser.mp4", dir.path);
   INFO(r.output);
   REQUIRE(r.status == 0);
   // 1 s hold, then 2 + 1.5 and 2 + 2 s: 8.5 s at 15 fps
-  CHECK_THAT(r.output, Catch::StartsWith("wrote teaser.mp4: 128 frames, 320x240 at 15 fps, 8.53 s"));
+  CHECK_THAT(r.output,
+             Catch::StartsWith("wrote teaser.mp4: 128 frames, 320x240 at 15 fps, 8.53 s"));
   VideoInfo info = ProbeVideo((dir.path / "teaser.mp4").string());
   CHECK(info.codec == "h264");
   CHECK(info.pix_fmt == "yuv420p");
@@ -38,8 +44,10 @@ TEST_CASE("render writes a draft MP4 whose frames and duration are the timeline'
 
 TEST_CASE("two renders, with different thread counts, are byte-identical", "[cli]") {
   TempDir dir("determinism");
-  auto a = RunWarpreel("render --quality draft --size 256x144 --fps 10 --quiet --threads 1 -o a.mp4", dir.path);
-  auto b = RunWarpreel("render --quality draft --size 256x144 --fps 10 --quiet --threads 2 -o b.mp4", dir.path);
+  auto a = RunWarpreel(
+      "render --quality draft --size 256x144 --fps 10 --quiet --threads 1 -o a.mp4", dir.path);
+  auto b = RunWarpreel(
+      "render --quality draft --size 256x144 --fps 10 --quiet --threads 2 -o b.mp4", dir.path);
   REQUIRE(a.status == 0);
   REQUIRE(b.status == 0);
   std::string x = ReadFile(dir.path / "a.mp4"), y = ReadFile(dir.path / "b.mp4");
@@ -119,10 +127,14 @@ TEST_CASE("render draws on threads of the lowest priority beside threads that ar
 
 TEST_CASE("a misspelled warp is an error with its line, exit 1 and no output", "[cli]") {
   TempDir dir("badwarp");
-  WriteFile(dir.path / "scene.toml", "[points]\ncount = 16\n\n[[stage]]\nwarp = \"square\"\n\n[[stage]]\nwarp = \"cosine_hemisphre\"\n");
+  WriteFile(dir.path / "scene.toml",
+            "[points]\ncount = 16\n\n[[stage]]\nwarp = \"square\"\n\n[[stage]]\nwarp = "
+            "\"cosine_hemisphre\"\n");
   CommandResult r = RunWarpreel("render scene.toml --quality draft -o out.mp4", dir.path);
   CHECK(r.status == 1);
-  CHECK(r.output == "error: scene.toml:8:8: unknown warp \"cosine_hemisphre\"; did you mean \"cosine_hemisphere\"?\n");
+  CHECK(r.output ==
+        "error: scene.toml:8:8: unknown warp \"cosine_hemisphre\"; did you mean "
+        "\"cosine_hemisphere\"?\n");
   CHECK_FALSE(std::filesystem::exists(dir.path / "out.mp4"));
 }
 
@@ -139,24 +151,46 @@ TEST_CASE("bad usage exits 2, --help exits 0 on every subcommand", "[cli]") {
 
 TEST_CASE("stage writes a still and the points of the cosine stage", "[cli]") {
   TempDir dir("stage");
-  CommandResult r = RunWarpreel("stage cosine_hemisphere --stage 3 --size 320x240 -o cosine.png --points cosine.csv --count 256", dir.path);
+  CommandResult r = RunWarpreel(
+      "stage cosine_hemisphere --stage 3 --size 320x240 -o cosine.png --points cosine.csv --count "
+      "256",
+      dir.path);
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK(std::filesystem::file_size(dir.path / "cosine.png") > 1000);
   std::string csv = ReadFile(dir.path / "cosine.csv");
-  CHECK_THAT(csv, Catch::StartsWith("id,u1,u2,x,y,z\n0,"));
+  CHECK_THAT(csv, Catch::StartsWith("id,u1,u2,x,y,z,pdf,pdf_jacobian\n0,"));
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 257);
-  CommandResult by_name = RunWarpreel("stage cosine_hemisphere --stage cosine_hemisphre -o x.png", dir.path);
+  // The claimed pdf, cos(theta)/pi, and the density derived from the map agree at every point
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  int compared = 0;
+  while (std::getline(rows, row)) {
+    std::vector<double> v;
+    std::istringstream cells(row);
+    for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+    REQUIRE(v.size() == 8);
+    CHECK(v[6] == Approx(v[5] / Pi<double>).epsilon(1e-12));
+    CHECK(v[7] == Approx(v[6]).epsilon(1e-6));
+    ++compared;
+  }
+  CHECK(compared == 256);
+  CommandResult by_name =
+      RunWarpreel("stage cosine_hemisphere --stage cosine_hemisphre -o x.png", dir.path);
   CHECK(by_name.status == 1);
   CHECK_THAT(by_name.output, Catch::Contains("did you mean \"cosine_hemisphere\""));
 }
 
-TEST_CASE("stage --histogram draws the chi-square histogram and the pdf beside the still", "[cli]") {
+TEST_CASE("stage --histogram draws the chi-square histogram and the pdf beside the still",
+          "[cli]") {
   TempDir dir("stage-histogram");
-  CommandResult r = RunWarpreel("stage cosine_hemisphere --stage 3 --size 320x240 --histogram -o h.png", dir.path);
+  CommandResult r = RunWarpreel(
+      "stage cosine_hemisphere --stage 3 --size 320x240 --histogram -o h.png", dir.path);
   INFO(r.output);
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.output, Catch::Contains("800x240") && Catch::Contains("chi-square") && Catch::Contains(": pass"));
+  CHECK_THAT(r.output, Catch::Contains("800x240") && Catch::Contains("chi-square") &&
+                           Catch::Contains(": pass"));
   std::string path = (dir.path / "h.png").string();
   cairo_surface_t* png = cairo_image_surface_create_from_png(path.c_str());
   REQUIRE(cairo_surface_status(png) == CAIRO_STATUS_SUCCESS);
@@ -178,10 +212,12 @@ TEST_CASE("stage --histogram draws the chi-square histogram and the pdf beside t
   CHECK(drawn > 470 * 240 / 4);
 
   // The naive barycentric map is drawn with its verdict: it fails, as it should
-  CommandResult naive = RunWarpreel("stage triangle --panel 2 --stage 2 --size 320x240 --histogram -o n.svg", dir.path);
+  CommandResult naive = RunWarpreel(
+      "stage triangle --panel 2 --stage 2 --size 320x240 --histogram -o n.svg", dir.path);
   INFO(naive.output);
   REQUIRE(naive.status == 0);
-  CHECK_THAT(naive.output, Catch::Contains("triangle_barycentric_naive") && Catch::Contains(": FAIL"));
+  CHECK_THAT(naive.output,
+             Catch::Contains("triangle_barycentric_naive") && Catch::Contains(": FAIL"));
   CHECK_THAT(ReadFile(dir.path / "n.svg"), Catch::Contains("width=\"800\""));
 }
 

@@ -1,10 +1,12 @@
-// `warpreel check [WARP...]`: the chi-square test of every warp (or the named ones), as a table.
+// `warpreel check [WARP...|SCENE.toml]`: the chi-square test of every warp (or the named ones,
+// or a scene's own), and the pointwise test of each pdf against the map's Jacobian, as tables.
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,6 +16,9 @@
 #include "app/commands.h"
 #include "math/error.h"
 #include "math/names.h"
+#include "scene/load.h"
+#include "stats/jacobian.h"
+#include "stats/pointwise.h"
 #include "stats/suite.h"
 
 namespace warpreel {
@@ -45,6 +50,40 @@ std::vector<const Warp*> SelectWarps(const std::vector<std::string>& names) {
   return warps;
 }
 
+bool IsScene(const std::vector<std::string>& args) {
+  if (args.size() != 1) return false;
+  const std::string& a = args[0];
+  if (a.ends_with(".toml") || a.find('/') != std::string::npos) return true;
+  std::vector<std::string> scenes = BuiltinSceneNames();
+  return !FindWarp(a) && std::find(scenes.begin(), scenes.end(), a) != scenes.end();
+}
+
+/// A scene's own warps at their defaults and at every value their stages set or keyframe (the
+/// stages' warps when it defines none); each setting once.
+std::vector<CheckCase> SceneCases(const Scene& scene) {
+  std::vector<CheckCase> cases;
+  auto add = [&](const Warp* warp, const WarpParams& params) {
+    for (const CheckCase& c : cases)
+      if (c.warp == warp && c.params == params) return;
+    cases.push_back({warp, params});
+  };
+  for (const auto& w : scene.warps) add(w.get(), w->defaults());
+  for (const Panel& panel : scene.panels)
+    for (const Stage& stage : panel.stages) {
+      bool own = std::any_of(scene.warps.begin(), scene.warps.end(),
+                             [&](const auto& w) { return w.get() == stage.warp; });
+      if (!own && !scene.warps.empty()) continue;
+      add(stage.warp, stage.params);
+      for (const ParamTrack& track : stage.tracks)
+        for (const Keyframe& key : track.keys) {
+          WarpParams p = stage.params;
+          *p.Scalar(track.name) = key.value;
+          add(stage.warp, p);
+        }
+    }
+  return cases;
+}
+
 std::string Verdict(const ChiSquareResult& result, bool expect_pass) {
   if (expect_pass) return result.passed ? "passed" : "REJECTED";
   return result.passed ? "PASSED (rejection expected)" : "rejected (expected)";
@@ -70,8 +109,18 @@ void PrintTable(const std::vector<std::array<std::string, 8>>& rows) {
 
 int RunCheck(const Options& options) {
   auto start = std::chrono::steady_clock::now();
-  std::vector<const Warp*> warps = SelectWarps(options.warps);
-  std::vector<CheckCase> cases = CheckCases(warps);
+  std::optional<Scene> scene;
+  std::vector<CheckCase> all;
+  if (IsScene(options.warps)) {
+    scene = LoadScene(options.warps[0]);
+    all = SceneCases(*scene);
+  } else {
+    all = CheckCases(SelectWarps(options.warps));
+  }
+  // Chi-square needs a pdf to test; a scene's warp may state none
+  std::vector<CheckCase> cases;
+  for (const CheckCase& c : all)
+    if (c.warp->has_pdf()) cases.push_back(c);
   ChiSquareOptions test_options;
   test_options.samples = options.samples;
   test_options.seed = options.seed;
@@ -105,8 +154,40 @@ int RunCheck(const Options& options) {
   if (!notes.empty()) fmt::print("\n");
   for (const std::string& note : notes) fmt::print("{}\n", note);
 
+  // The pointwise test, where the map has a square Jacobian and the warp a pdf
+  std::vector<std::array<std::string, 8>> pointwise;
+  pointwise.push_back(
+      {"warp", "parameters", "points", "Jacobian", "min pdf*|J|", "max pdf*|J|", "k", "verdict"});
+  int pointwise_tests = 0;
+  for (const CheckCase& c : all) {
+    if (!c.warp->has_pdf() || !HasSquareJacobian(*c.warp)) continue;
+    PointwiseResult r = PointwiseTest(*c.warp, c.params);
+    ++pointwise_tests;
+    bool expect_agree = !c.warp->expected_to_fail_check();
+    std::string label = fmt::format("{} {}", c.warp->name(), DescribeParams(*c.warp, c.params));
+    if (r.agrees == expect_agree) {
+      (r.agrees ? passed : rejected_as_expected)++;
+    } else {
+      unexpected.push_back(label + " (pointwise)");
+    }
+    std::string params = DescribeParams(*c.warp, c.params);
+    pointwise.push_back({std::string(c.warp->name()), params.empty() ? "-" : params,
+                         fmt::format("{}", r.points), r.exact ? "exact" : "differences",
+                         fmt::format("{:.9g}", r.min_ratio), fmt::format("{:.9g}", r.max_ratio),
+                         r.multiplicity ? fmt::format("{}", r.multiplicity) : "-",
+                         r.agrees || expect_agree ? r.verdict : r.verdict + " (expected)"});
+  }
+  if (pointwise_tests) {
+    fmt::print(
+        "\npointwise: pdf(x(u)) |J(u)| over a grid and random u (1: pdf and map agree; an "
+        "integer k: a k-to-1 map)\n");
+    PrintTable(pointwise);
+  }
+  if (scene && all.empty()) fmt::print("{}: no warp to test\n", options.warps[0]);
+
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::string summary = fmt::format("check: {} tests, {} passed", results.size(), passed);
+  std::string summary =
+      fmt::format("check: {} tests, {} passed", results.size() + pointwise_tests, passed);
   if (rejected_as_expected)
     summary += fmt::format(", {} rejected as expected", rejected_as_expected);
   if (!unexpected.empty()) summary += fmt::format(", {} unexpected", unexpected.size());
@@ -125,7 +206,9 @@ void AddCheckCommand(CLI::App& root, CommandRun& run) {
   auto opts = std::make_shared<Options>();
   auto* sub = root.add_subcommand(
       "check", "Chi-square goodness of fit of each warp's samples against its pdf, as a table");
-  sub->add_option("warps", opts->warps, "Warps to test (default: all, see `warpreel list warps`)");
+  sub->add_option("warps", opts->warps,
+                  "Warps to test (default: all, see `warpreel list warps`), or one scene: its own "
+                  "warps at their defaults and keyframed values");
   sub->add_option("--samples", opts->samples, "Samples per test")
       ->check(CLI::Range(std::uint64_t{1000}, std::uint64_t{1} << 40))
       ->capture_default_str();

@@ -1,4 +1,5 @@
 // warpreel stage: one stage as a still (PNG or SVG) and its points as CSV.
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <type_traits>
@@ -16,6 +17,7 @@
 #include "render/raster.h"
 #include "render/svg.h"
 #include "serve/stats.h"
+#include "stats/jacobian.h"
 
 namespace warpreel {
 namespace {
@@ -51,14 +53,23 @@ int StageIndex(const Panel& panel, const std::string& which) {
                               DidYouMean(which, names)));
 }
 
-std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::vector<Vec3>& x) {
+/// id, u, the position, the warp's own pdf there and the density derived from the map (empty
+/// where the warp states no pdf, where the map has no square Jacobian, or where the differences
+/// straddle a branch of the map).
+std::string PointsCsv(const StageCache& cache, const Stage& stage, const WarpParams& params,
+                      const std::vector<Vec3>& x) {
   const PointSet& points = cache.points();
+  const Warp& warp = *stage.warp;
   int d = points.dimension;
-  int coords = DomainDimension(stage.warp->domain());
+  int coords = DomainDimension(warp.domain());
   bool single = stage.precision == Precision::Float;
   std::string csv = "id";
   for (int k = 1; k <= d; ++k) csv += fmt::format(",u{}", k);
-  csv += coords == 3 ? ",x,y,z\n" : ",x,y\n";
+  csv += coords == 3 ? ",x,y,z" : ",x,y";
+  csv += ",pdf,pdf_jacobian\n";
+  auto number = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string();
+  };
   csv.reserve(static_cast<std::size_t>(points.size()) * 24 * (d + coords));
   auto out = std::back_inserter(csv);
   for (int i = 0; i < points.size(); ++i) {
@@ -70,7 +81,9 @@ std::string PointsCsv(const StageCache& cache, const Stage& stage, const std::ve
       else
         fmt::format_to(out, ",{:.17g}", x[i][k]);
     }
-    csv += '\n';
+    double pdf = warp.has_pdf() ? warp.pdf(x[i], params) : std::nan("");
+    MapDensity derived = DensityFromMap(warp, params, {points.point(i), 4});
+    fmt::format_to(out, ",{},{}\n", number(pdf), number(derived.density));
   }
   return csv;
 }
@@ -147,9 +160,10 @@ int Draw(const Scene& single, int k, const FrameSize& size, const std::string& e
     // The CSV holds the stage's samples at its final parameters, in the warp's own domain
     const std::vector<Vec3>& x = cache.samples(0, k);
     std::vector<Vec3> live;
-    if (!stage.tracks.empty())
-      live = SampleStage(stage, StillParams(single.panels[0].stages, k), cache.points());
-    csv->Write(PointsCsv(cache, stage, live.empty() ? x : live));
+    const WarpParams params =
+        stage.tracks.empty() ? stage.params : StillParams(single.panels[0].stages, k);
+    if (!stage.tracks.empty()) live = SampleStage(stage, params, cache.points());
+    csv->Write(PointsCsv(cache, stage, params, live.empty() ? x : live));
   }
   return list.width;
 }

@@ -4,13 +4,15 @@
 
 #include "math/names.h"
 #include "scene/load.h"
+#include "scene/own_warps.h"
 #include "scene/toml_nodes.h"
 #include "warps/adapter.h"
 
 namespace warpreel {
 namespace {
 
-constexpr std::string_view kTopKeys[] = {"title", "points", "stage", "panel", "view", "highlight"};
+constexpr std::string_view kTopKeys[] = {"title", "points", "warp",     "stage",
+                                         "panel", "view",   "highlight"};
 constexpr std::string_view kPointKeys[] = {"pattern", "count", "seed", "u"};
 constexpr std::string_view kStageKeys[] = {"warp",       "label",     "hold",
                                            "transition", "precision", "integrand"};
@@ -23,12 +25,6 @@ constexpr std::string_view kTrackKeys[] = {"keys", "ease"};
 constexpr std::string_view kEasings[] = {"linear", "smooth", "cubic"};
 // A blog animation has a handful of stages; thousands would only make each frame slow to find.
 constexpr std::size_t kMaxStages = 1000;
-
-std::vector<std::string_view> WarpNames() {
-  std::vector<std::string_view> names;
-  for (const Warp* w : AllWarps()) names.push_back(w->name());
-  return names;
-}
 
 double SecondsAt(const toml::node& node, std::string_view key) {
   double v = NumberAt(node, key);
@@ -74,16 +70,16 @@ ParamTrack TrackAt(const toml::table& t, std::string_view key) {
   return track;
 }
 
-Stage StageAt(const toml::node& node) {
+Stage StageAt(const toml::node& node, const WarpLookup& warps) {
   const toml::table& t = TableAt(node, "a stage");
   Stage stage;
   stage.where = Where(t.source());
   const toml::node* warp = t.get("warp");
   if (!warp) FailAt(t.source(), "this stage has no warp (add warp = \"square\", for example)");
   const std::string& name = StringAt(*warp, "warp");
-  stage.warp = FindWarp(name);
+  stage.warp = warps.find(name);
   if (!stage.warp) {
-    auto names = WarpNames();
+    auto names = warps.names();
     FailAt(warp->source(), "unknown warp \"{}\"{}", name, DidYouMean(name, names));
   }
   stage.label = stage.warp->name();
@@ -150,7 +146,8 @@ Stage StageAt(const toml::node& node) {
   return stage;
 }
 
-std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& owner) {
+std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& owner,
+                            const WarpLookup& warps) {
   std::vector<Stage> stages;
   if (node.is_table())
     FailAt(node.source(),
@@ -158,7 +155,7 @@ std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& o
   const toml::array& list = ArrayAt(node, "stage");
   if (list.size() > kMaxStages)
     FailAt(owner, "{} stages are more than the {} a scene may have", list.size(), kMaxStages);
-  for (const toml::node& s : list) stages.push_back(StageAt(s));
+  for (const toml::node& s : list) stages.push_back(StageAt(s, warps));
   if (stages.empty())
     FailAt(owner, "the stage list is empty; add at least one [[stage]] with a warp");
   double length = stages[0].hold;
@@ -289,7 +286,7 @@ void ReadHighlight(const toml::table& t, Scene& scene) {
 
 }  // namespace
 
-Panel ChartPanelAt(const toml::table& t);
+Panel ChartPanelAt(const toml::table& t, const WarpLookup& warps);
 
 Scene SceneFromTable(const toml::table& root, const std::string& source, const std::string& name,
                      bool allow_huge) {
@@ -301,6 +298,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   if (const toml::node* points = root.get("points"))
     ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
+  if (const toml::node* own = root.get("warp")) scene.warps = OwnWarpsAt(*own);
+  const WarpLookup warps{scene.warps};
   const toml::node* stages = root.get("stage");
   const toml::node* panels = root.get("panel");
   if (stages && panels)
@@ -310,12 +309,12 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
            "the scene has no [[stage]]; add one with warp = \"square\", for example");
   if (stages) {
     scene.panels.push_back(
-        {scene.title, StagesAt(*stages, stages->source()), std::nullopt, std::nullopt});
+        {scene.title, StagesAt(*stages, stages->source(), warps), std::nullopt, std::nullopt});
   } else {
     for (const toml::node& p : ArrayAt(*panels, "panel")) {
       const toml::table& t = TableAt(p, "a panel");
       if (t.get("kind")) {
-        scene.panels.push_back(ChartPanelAt(t));
+        scene.panels.push_back(ChartPanelAt(t, warps));
         continue;
       }
       for (auto&& [k, v] : t) RejectUnknownKey(k, v, kPanelKeys, "a [[panel]]");
@@ -323,7 +322,7 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       if (const toml::node* title = t.get("title")) panel.title = StringAt(*title, "title");
       const toml::node* s = t.get("stage");
       if (!s) FailAt(t.source(), "this panel has no [[panel.stage]]");
-      panel.stages = StagesAt(*s, t.source());
+      panel.stages = StagesAt(*s, t.source(), warps);
       if (const toml::node* view = t.get("view")) {
         panel.view = scene.view;
         ReadView(TableAt(*view, "view"), *panel.view);

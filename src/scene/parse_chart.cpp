@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "math/names.h"
+#include "scene/own_warps.h"
 #include "scene/scene.h"
 #include "scene/toml_nodes.h"
 
@@ -17,7 +18,7 @@ constexpr long kMaxWork = 50'000'000;  // samples drawn per chart, M × ΣN
 
 }  // namespace
 
-Panel ChartPanelAt(const toml::table& t) {
+Panel ChartPanelAt(const toml::table& t, const WarpLookup& warps) {
   Panel panel;
   ChartPanel chart;
   EstimatorSpec& e = chart.estimator;
@@ -30,10 +31,9 @@ Panel ChartPanelAt(const toml::table& t) {
     FailAt(t.source(),
            "a histogram panel needs warp = \"uniform_hemisphere\" (the sampling technique)");
   const std::string& name = StringAt(*warp, "warp");
-  e.warp = FindWarp(name);
+  e.warp = warps.find(name);
   if (!e.warp) {
-    std::vector<std::string_view> names;
-    for (const Warp* w : AllWarps()) names.push_back(w->name());
+    std::vector<std::string_view> names = warps.names();
     FailAt(warp->source(), "unknown warp \"{}\"{}", name, DidYouMean(name, names));
   }
   if (e.warp->domain() != Domain::Hemisphere)

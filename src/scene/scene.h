@@ -2,6 +2,7 @@
 // A scene as the rest of the program sees it: validated, with every default filled in.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +88,8 @@ struct Scene {
   std::uint64_t seed = 1;
   std::vector<std::array<double, 4>> explicit_u;
   int dimension = 2;  ///< the largest number of uniforms any warp of the scene reads
+  /// The scene's own warps ([[warp]] tables); its stages may point into them.
+  std::vector<std::shared_ptr<const Warp>> warps;
   std::vector<Panel> panels;
   View view;
   Highlight highlight;

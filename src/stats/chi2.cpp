@@ -195,6 +195,12 @@ ChiSquareResult ChiSquareTest(const Warp& warp, const WarpParams& params,
                                     pooled.dof));
   // Comparing this way round, a NaN p-value could never pass either
   result.passed = result.p_value > options.significance;
+  // A pdf that forgets its support (a cap's pdf left constant over the whole sphere) is the
+  // likeliest reason; say so first
+  const double total = pooled.expected_total / static_cast<double>(options.samples);
+  if (!result.passed && std::abs(total - 1) > 1e-3)
+    worst = fmt::format("the pdf integrates to {:.4g} over the {}, not 1; {}", total,
+                        DomainName(warp.domain()), worst);
   result.reason = result.passed ? worst
                                 : fmt::format("p-value {:.3g} below the level {:.3g}; {}",
                                               result.p_value, options.significance, worst);

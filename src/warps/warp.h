@@ -121,6 +121,9 @@ class Warp {
   /// True for warps that do not sample the pdf they claim: triangle_barycentric_naive's pdf() is
   /// the uniform 1/A a reader would assume, and `warpreel check` is expected to reject it.
   virtual bool expected_to_fail_check() const = 0;
+  /// False for a scene's own warp that states no pdf: pdf() is then NaN, and `check` tests the
+  /// map's own density only.
+  virtual bool has_pdf() const { return true; }
   /// Settings besides the defaults that `warpreel check` tests (roughnesses, asymmetries).
   virtual std::vector<WarpParams> check_variants() const = 0;
 
