@@ -29,7 +29,8 @@ PointwiseResult PointwiseTest(const Warp& warp, const WarpParams& params, int gr
     out.exact = m.exact;
     Vec3 x = warp.sample(std::span<const double>(u.data(), 4), params);
     double ratio = warp.pdf(x, params) / m.density;
-    double tolerance = m.exact ? 1e-9 : std::max(1e-5, 10 * m.error / m.density);
+    double tolerance = std::max(warp.density_tolerance(),
+                                m.exact ? 1e-9 : std::max(1e-5, 10 * m.error / m.density));
     samples.push_back({u, ratio, tolerance});
   };
   std::array<int, 3> i{};

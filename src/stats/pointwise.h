@@ -25,7 +25,7 @@ struct PointwiseResult {
 
 /// `grid` x `grid` midpoints of u (grid^3 in 3D) and `random` independent u from seed, at params.
 /// The tolerance is 1e-9 where the Jacobian is exact, 1e-5 (or the points' own error estimate)
-/// where it comes from differences.
+/// where it comes from differences, or the warp's own density_tolerance() when that is larger.
 PointwiseResult PointwiseTest(const Warp& warp, const WarpParams& params, int grid = 48,
                               int random = 4096, std::uint64_t seed = 1);
 

@@ -11,6 +11,7 @@
 //   static std::array<double, 4> Invert(const Vec3& x, const WarpParams&);
 //   static std::string Validate(const WarpParams&);   (extra checks beyond the ParamSpec ranges)
 //   static constexpr bool kExpectedToFailCheck = true;
+//   static constexpr double kDensityTolerance = 1e-4;   (an approximate map, see Warp)
 //   static std::vector<WarpParams> CheckVariants(const WarpParams& defaults);  (for `check`)
 #include <fmt/format.h>
 #include <cmath>
@@ -35,6 +36,10 @@ class WarpOf final : public Warp {
   bool expected_to_fail_check() const override {
     if constexpr (requires { W::kExpectedToFailCheck; }) return W::kExpectedToFailCheck;
     return false;
+  }
+  double density_tolerance() const override {
+    if constexpr (requires { W::kDensityTolerance; }) return W::kDensityTolerance;
+    return 0;
   }
   std::vector<WarpParams> check_variants() const override {
     if constexpr (requires { W::CheckVariants(defaults()); }) return W::CheckVariants(defaults());

@@ -195,6 +195,9 @@ struct GaussianInverseCdf3DFast {
       "x_i = Phi^-1(u_i) by AS241 PPND7 (1e-7); pdf exp(-|x|^2/2)/(2 pi)^(3/2) per volume";
   static constexpr Domain kDomain = Domain::Space;
   static constexpr int kDimension = 3;
+  /// PPND7 approximates the quantile to 1e-7 relative, its slope to about 1e-5 in the tails: the
+  /// density its map really samples is the Gaussian's within that, not exactly.
+  static constexpr double kDensityTolerance = 1e-4;
   static constexpr std::array<ParamSpec, 0> kParams{};
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams&) {

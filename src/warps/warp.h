@@ -124,6 +124,9 @@ class Warp {
   /// False for a scene's own warp that states no pdf: pdf() is then NaN, and `check` tests the
   /// map's own density only.
   virtual bool has_pdf() const { return true; }
+  /// How far the density the map really samples may lie from pdf() (relative), for a warp whose
+  /// map approximates the one its pdf describes; 0: exactly (up to rounding).
+  virtual double density_tolerance() const { return 0; }
   /// Settings besides the defaults that `warpreel check` tests (roughnesses, asymmetries).
   virtual std::vector<WarpParams> check_variants() const = 0;
 
@@ -140,7 +143,7 @@ class Warp {
   /// the warp can give them (built-in warps, by dual numbers); nullopt where it cannot, and the
   /// derivatives are then taken by differences of sample() (stats/jacobian.h).
   virtual std::optional<std::array<Vec3, 3>> derivatives(std::span<const double> u,
-                                                        const WarpParams& params) const {
+                                                         const WarpParams& params) const {
     (void)u, (void)params;
     return std::nullopt;
   }
