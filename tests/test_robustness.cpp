@@ -151,6 +151,10 @@ std::vector<Hostile> HostileScenes() {
        "scene.toml:5:9: scale must lie in [0.05, 20], not 0", 1},
       {"highlight id out of range", "[points]\ncount = 16\n" + kStage + "[highlight]\nids = [16]\n",
        Render(), "ids must lie in [0, 16), not 16", 1},
+      {"a label of 20 MB", kStage + "label = \"" + std::string(20u << 20, 'x') + "\"\n", Render(),
+       "scene.toml:4:9: label is 20971520 bytes long; a label may have at most 4096 (4 KiB)", 1},
+      {"a title of 20 MB", "title = '" + std::string(20u << 20, 'x') + "'\n" + kStage, Render(),
+       "scene.toml:1:9: title is 20971520 bytes long; a title may have at most 4096", 1},
       {"a thousand and one stages",
        "stage = [" +
            [] {
@@ -194,6 +198,9 @@ std::vector<Hostile> HostileFlags() {
       {"--lookahead 251", kStage, Render("--lookahead 251"), "--lookahead", 2},
       {"--yuv444 for an MP4", kStage, Render("--yuv444"), "--yuv444: for .webm only", 1},
       {"--quality superb", kStage, Render("--quality superb"), "--quality", 2},
+      {"--set a label of 100 kB", kStage,
+       Render("--set stage.1.label=" + std::string(100'000, 'x')),
+       "label is 100000 bytes long; a label may have at most 4096 (4 KiB)", 1},
       {"--set stage 0", kStage, Render("--set stage.0.hold=1"),
        "--set stage.0.hold=1: there is no stage.0 (the scene has 1 of them, counted from 1)", 1},
       {"--set stage 2 of 1", kStage, Render("--set stage.2.hold=1"), "there is no stage.2", 1},

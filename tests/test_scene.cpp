@@ -86,6 +86,43 @@ TEST_CASE("overrides by --set follow the TOML path and get the same checks", "[s
   CHECK_THAT(ErrorOf(kTwoStages, {"nonsense"}), Catch::Contains("expected KEY=VALUE"));
 }
 
+TEST_CASE("every text drawn in a frame is at most 4 KiB, checked by the loader", "[scene]") {
+  const std::string fits(kMaxTextBytes, 'x'), over(kMaxTextBytes + 1, 'x');
+  const std::string stage = "[[stage]]\nwarp = \"square\"\n";
+  Scene ok = ParseScene("title = \"" + fits + "\"\n" + stage + "label = \"" + fits + "\"\n",
+                        "scene.toml", "scene");
+  CHECK(ok.title.size() == kMaxTextBytes);
+  CHECK(ok.panels[0].stages[0].label.size() == kMaxTextBytes);
+  CHECK(ErrorOf("title = \"" + over + "\"\n" + stage) ==
+        "scene.toml:1:9: title is 4097 bytes long; a title may have at most 4096 (4 KiB)");
+  CHECK(ErrorOf(stage + "label = '" + over + "'\n") ==
+        "scene.toml:3:9: label is 4097 bytes long; a label may have at most 4096 (4 KiB)");
+  // Bytes, not characters: 2049 two-byte θ are 4098 bytes
+  std::string thetas;
+  for (int i = 0; i < 2049; ++i) thetas += "θ";
+  CHECK_THAT(ErrorOf(stage + "label = \"" + thetas + "\"\n"),
+             Catch::StartsWith("scene.toml:3:9: label is 4098 bytes long"));
+  CHECK_THAT(ErrorOf("[[panel]]\ntitle = \"" + over + "\"\n[[panel.stage]]\nwarp = \"square\"\n"),
+             Catch::StartsWith("scene.toml:2:9: title is 4097 bytes long"));
+  const std::string chart =
+      "[[panel]]\nkind = \"histogram\"\nwarp = \"uniform_hemisphere\"\nintegrand = \"sky\"\n";
+  CHECK_THAT(ErrorOf(chart + "title = \"" + over + "\"\n"),
+             Catch::StartsWith("scene.toml:5:9: title is 4097 bytes long"));
+  CHECK_THAT(ErrorOf(chart + "label = \"" + over + "\"\n"),
+             Catch::StartsWith("scene.toml:5:9: label is 4097 bytes long"));
+  // --set reaches the same check
+  // (the message quotes the start of the value, not all of it)
+  CHECK(ErrorOf(kTwoStages, {"stage.1.label=\"" + over + "\""}) ==
+        "--set stage.1.label=\"" + std::string(45, 'x') +
+            "... (4113 bytes): label is 4097 bytes long; a label may have at most 4096 (4 KiB)");
+  CHECK_THAT(ErrorOf(kTwoStages, {"title=\"" + over + "\""}),
+             Catch::Contains("title is 4097 bytes long"));
+  // A 20 MB label (a scene file may be 64 MB) is refused when the scene is read
+  std::string huge = stage + "label = \"" + std::string(20u << 20, 'x') + "\"\n";
+  CHECK(ErrorOf(huge) ==
+        "scene.toml:3:9: label is 20971520 bytes long; a label may have at most 4096 (4 KiB)");
+}
+
 TEST_CASE("keyframes are read, checked against the warp and kept inside their stage", "[scene]") {
   const char* base = R"(
 [[stage]]

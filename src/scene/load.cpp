@@ -90,8 +90,19 @@ std::string OneLine(const std::string& text) {
   return out;
 }
 
+// A --set as messages quote it: a long value (a label can be 4 KiB) is cut after 60 bytes, at a
+// character's start, so that the message stays one readable line
+std::string Quoted(const std::string& raw) {
+  constexpr std::size_t kShown = 60;
+  std::string line = OneLine(raw);
+  if (line.size() <= kShown + 20) return line;
+  std::size_t cut = kShown;
+  while (cut > 0 && (static_cast<unsigned char>(line[cut]) & 0xC0) == 0x80) --cut;
+  return fmt::format("{}... ({} bytes)", line.substr(0, cut), raw.size());
+}
+
 void ApplySet(toml::table& root, const std::string& raw) {
-  const std::string set = OneLine(raw);
+  const std::string set = Quoted(raw);
   auto eq = raw.find('=');
   if (eq == std::string::npos || eq == 0)
     throw UserError(fmt::format("--set {}: expected KEY=VALUE, e.g. --set points.count=4096", set));

@@ -1,5 +1,6 @@
 #pragma once
 // Scene files: TOML in, a validated Scene out, or a UserError naming file:line:col.
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,5 +25,8 @@ std::vector<std::string> BuiltinSceneNames();
 inline constexpr long kMaxPointCount = 4'000'000;
 /// The largest with it: point ids are ints.
 inline constexpr long kMaxHugePointCount = 1L << 30;
+/// The longest title, label, panel title or chart caption, in bytes of UTF-8: a text is laid out
+/// and drawn on every frame, and a frame holds a few lines of it (a formula has the same limit).
+inline constexpr std::size_t kMaxTextBytes = 4096;
 
 }  // namespace warpreel

@@ -88,7 +88,7 @@ Stage StageAt(const toml::node& node) {
     RejectUnknownKey(k, v, allowed, fmt::format("a {} stage", name));
     std::string_view key = k.str();
     if (key == "warp") continue;
-    if (key == "label") stage.label = StringAt(v, key);
+    if (key == "label") stage.label = TextAt(v, key, kMaxTextBytes);
     else if (key == "hold") stage.hold = SecondsAt(v, key);
     else if (key == "transition") stage.transition = SecondsAt(v, key);
     else if (key == "precision") {
@@ -268,7 +268,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   scene.name = name;
   scene.source = source;
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
-  if (const toml::node* title = root.get("title")) scene.title = StringAt(*title, "title");
+  if (const toml::node* title = root.get("title"))
+    scene.title = TextAt(*title, "title", kMaxTextBytes);
   if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   const toml::node* stages = root.get("stage");
@@ -287,7 +288,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       }
       for (auto&& [k, v] : t) RejectUnknownKey(k, v, kPanelKeys, "a [[panel]]");
       Panel panel;
-      if (const toml::node* title = t.get("title")) panel.title = StringAt(*title, "title");
+      if (const toml::node* title = t.get("title"))
+        panel.title = TextAt(*title, "title", kMaxTextBytes);
       const toml::node* s = t.get("stage");
       if (!s) FailAt(t.source(), "this panel has no [[panel.stage]]");
       panel.stages = StagesAt(*s, t.source());

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "math/names.h"
+#include "scene/load.h"
 #include "scene/scene.h"
 #include "scene/toml_nodes.h"
 
@@ -50,9 +51,9 @@ Panel ChartPanelAt(const toml::table& t) {
       return static_cast<int>(n);
     };
     if (key == "title")
-      panel.title = StringAt(v, key);
+      panel.title = TextAt(v, key, kMaxTextBytes);
     else if (key == "label")
-      chart.label = StringAt(v, key);
+      chart.label = TextAt(v, key, kMaxTextBytes);
     else if (key == "quantity") {
       const std::string& q = StringAt(v, key);
       auto it = std::find(std::begin(kQuantities), std::end(kQuantities), q);

@@ -50,6 +50,14 @@ const std::string& StringAt(const toml::node& node, std::string_view key) {
   FailAt(node.source(), "{} must be a string, not {}", key, TypeName(node));
 }
 
+const std::string& TextAt(const toml::node& node, std::string_view key, std::size_t max_bytes) {
+  const std::string& text = StringAt(node, key);
+  if (text.size() > max_bytes)
+    FailAt(node.source(), "{} is {} bytes long; a {} may have at most {} ({} KiB)", key,
+           text.size(), key, max_bytes, max_bytes / 1024);
+  return text;
+}
+
 bool BoolAt(const toml::node& node, std::string_view key) {
   if (auto b = node.as_boolean()) return b->get();
   FailAt(node.source(), "{} must be true or false, not {}", key, TypeName(node));

@@ -27,6 +27,8 @@ std::string_view TypeName(const toml::node& node);
 double NumberAt(const toml::node& node, std::string_view key);
 long IntegerAt(const toml::node& node, std::string_view key);
 const std::string& StringAt(const toml::node& node, std::string_view key);
+/// A string drawn in the frame (a title, label or caption), at most max_bytes long.
+const std::string& TextAt(const toml::node& node, std::string_view key, std::size_t max_bytes);
 bool BoolAt(const toml::node& node, std::string_view key);
 const toml::table& TableAt(const toml::node& node, std::string_view key);
 const toml::array& ArrayAt(const toml::node& node, std::string_view key);
