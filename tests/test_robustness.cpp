@@ -152,9 +152,13 @@ std::vector<Hostile> HostileScenes() {
       {"highlight id out of range", "[points]\ncount = 16\n" + kStage + "[highlight]\nids = [16]\n",
        Render(), "ids must lie in [0, 16), not 16", 1},
       {"a label of 20 MB", kStage + "label = \"" + std::string(20u << 20, 'x') + "\"\n", Render(),
-       "scene.toml:4:9: label is 20971520 bytes long; a label may have at most 4096 (4 KiB)", 1},
+       "scene.toml:4:9: a string of 20971520 bytes; a title, label or caption may have at most "
+       "4096 (4 KiB)",
+       1},
       {"a title of 20 MB", "title = '" + std::string(20u << 20, 'x') + "'\n" + kStage, Render(),
-       "scene.toml:1:9: title is 20971520 bytes long; a title may have at most 4096", 1},
+       "scene.toml:1:9: a string of 20971520 bytes", 1},
+      {"a label of 5 kB", kStage + "label = \"" + std::string(5000, 'x') + "\"\n", Render(),
+       "scene.toml:4:9: label is 5000 bytes long; a label may have at most 4096 (4 KiB)", 1},
       {"a thousand and one stages",
        "stage = [" +
            [] {
@@ -200,7 +204,10 @@ std::vector<Hostile> HostileFlags() {
       {"--quality superb", kStage, Render("--quality superb"), "--quality", 2},
       {"--set a label of 100 kB", kStage,
        Render("--set stage.1.label=" + std::string(100'000, 'x')),
-       "label is 100000 bytes long; a label may have at most 4096 (4 KiB)", 1},
+       "(100014 bytes): a string of 100000 bytes; a title, label or caption may have at most 4096",
+       1},
+      {"--set a label of 5 kB", kStage, Render("--set stage.1.label=" + std::string(5000, 'x')),
+       "(5014 bytes): label is 5000 bytes long; a label may have at most 4096 (4 KiB)", 1},
       {"--set stage 0", kStage, Render("--set stage.0.hold=1"),
        "--set stage.0.hold=1: there is no stage.0 (the scene has 1 of them, counted from 1)", 1},
       {"--set stage 2 of 1", kStage, Render("--set stage.2.hold=1"), "there is no stage.2", 1},

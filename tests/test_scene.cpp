@@ -117,10 +117,21 @@ TEST_CASE("every text drawn in a frame is at most 4 KiB, checked by the loader",
             "... (4113 bytes): label is 4097 bytes long; a label may have at most 4096 (4 KiB)");
   CHECK_THAT(ErrorOf(kTwoStages, {"title=\"" + over + "\""}),
              Catch::Contains("title is 4097 bytes long"));
-  // A 20 MB label (a scene file may be 64 MB) is refused when the scene is read
-  std::string huge = stage + "label = \"" + std::string(20u << 20, 'x') + "\"\n";
-  CHECK(ErrorOf(huge) ==
-        "scene.toml:3:9: label is 20971520 bytes long; a label may have at most 4096 (4 KiB)");
+  // A 20 MB label (a scene file may be 64 MB) is refused when the scene is read, before toml++
+  // parses it: any string of more than 64 KiB as written, quoted in any of TOML's four ways
+  std::string huge(20u << 20, 'x');
+  CHECK(ErrorOf(stage + "label = \"" + huge + "\"\n") ==
+        "scene.toml:3:9: a string of 20971520 bytes; a title, label or caption may have at most "
+        "4096 (4 KiB)");
+  CHECK_THAT(ErrorOf("title = '''" + huge + "'''\n" + stage),
+             Catch::StartsWith("scene.toml:1:9: a string of 20971520 bytes"));
+  CHECK_THAT(ErrorOf(stage + "label = \"\"\"\n" + std::string(65537, 'x') + "\"\"\"\n"),
+             Catch::StartsWith("scene.toml:3:9: a string of 65538 bytes"));
+  CHECK_THAT(ErrorOf(stage + "label = '" + std::string(65537, 'x') + "'\n"),
+             Catch::StartsWith("scene.toml:3:9: a string of 65537 bytes"));
+  // Up to 64 KiB, the loader's own message
+  CHECK_THAT(ErrorOf(stage + "label = '" + std::string(65536, 'x') + "'\n"),
+             Catch::StartsWith("scene.toml:3:9: label is 65536 bytes long"));
 }
 
 TEST_CASE("keyframes are read, checked against the warp and kept inside their stage", "[scene]") {

@@ -5,9 +5,12 @@
 #include <fmt/format.h>
 
 #include "math/error.h"
+#include "scene/load.h"
 
 namespace warpreel {
 namespace {
+
+constexpr std::size_t kMaxWrittenString = 64 * 1024;
 
 bool Ascii(char c) {
   return static_cast<unsigned char>(c) < 0x80;
@@ -77,7 +80,18 @@ class Scanner {
 
   void Value(char c) {
     if (c == '"' || c == '\'') {
+      std::size_t start = i_;
+      int line = line_, column = column_;
       String(c);
+      // A huge one is refused before toml++ parses and copies it (20 MB took 0.5 s): the loader
+      // refuses every text over 4 KiB anyway, and 4 KiB take at most 24 KiB to write (\u0041)
+      std::size_t quotes = text_.substr(start, 3) == std::string(3, c) ? 6 : 2;
+      std::size_t written = i_ - start > quotes ? i_ - start - quotes : 0;
+      if (written > kMaxWrittenString)
+        throw UserError(
+            fmt::format("{}: a string of {} bytes; a title, label or caption may have at "
+                        "most {} ({} KiB)",
+                        Location(line, column), written, kMaxTextBytes, kMaxTextBytes / 1024));
       expect_ = Expect::After;
     } else if (c == '[' || c == '{') {
       nesting_.push_back(c);
@@ -163,7 +177,13 @@ class Scanner {
   }
 
   [[noreturn]] void Fail(std::string_view why) const {
-    throw UserError(fmt::format("{}:{}:{}: {} {}", source_, line_, column_, CodePoint(), why));
+    throw UserError(fmt::format("{}: {} {}", Location(line_, column_), CodePoint(), why));
+  }
+
+  // "file:line:col", or the flag alone for a --set value (its "v = " line is not the user's)
+  std::string Location(int line, int column) const {
+    if (source_.rfind("--set", 0) == 0) return source_;
+    return fmt::format("{}:{}:{}", source_, line, column);
   }
 
   /// "U+03B8" for the UTF-8 sequence at i_, or "byte 0xff" when it is not UTF-8.
