@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "render/colormap.h"
+#include "render/move.h"
 #include "render/outlines.h"
 
 namespace warpreel {
@@ -249,11 +250,11 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   thread_local std::vector<std::pair<double, int>> order;
   world.resize(n), order.resize(n);
   const Embedding embed_a(a, pa), embed_b(b, pb);
-  const Domain domain_a = embed_a.domain(), domain_b = embed_b.domain();
+  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
   bool sorted = true;  // as the ids ascend, the pairs are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
     Vec3 wa = embed_a(xa[i]);
-    world[i] = state.a == state.b ? wa : Morph(domain_a, wa, domain_b, embed_b(xb[i]), state.s);
+    world[i] = state.a == state.b ? wa : move(wa, embed_b(xb[i]), state.s);
     double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();

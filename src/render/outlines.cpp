@@ -1,5 +1,6 @@
 #include "render/outlines.h"
 
+#include "render/move.h"
 #include "render/stage_points.h"
 
 namespace warpreel {
@@ -111,6 +112,7 @@ void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const 
   constexpr double kEdge = 1e-3;  // keeps unbounded warps finite at u = 0 and 1
   Rgba color = Faded(kGuide, 0.30f);
   const Embedding embed_a(a, pa), embed_b(b, pb);
+  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
   for (int axis = 0; axis < 2; ++axis)
     for (int j = 0; j <= resolution; ++j) {
       std::vector<Vec3> world;
@@ -120,7 +122,7 @@ void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const 
         double u[4] = {axis == 0 ? fixed : moving, axis == 0 ? moving : fixed, 0.5, 0.5};
         Vec3 wa = embed_a(a.warp->sample(std::span<const double>(u, 4), pa));
         Vec3 wb = embed_b(b.warp->sample(std::span<const double>(u, 4), pb));
-        world.push_back(Morph(embed_a.domain(), wa, embed_b.domain(), wb, s));
+        world.push_back(move(wa, wb, s));
       }
       AddPath(world, camera, color, 1.0f * px, false, list);
     }

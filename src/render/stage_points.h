@@ -71,19 +71,3 @@ class StageCache {
 };
 
 }  // namespace warpreel
-
-namespace warpreel {
-
-/// A point's world position between stage a (s = 0) and stage b (s = 1): along the sphere
-/// between two spherical stages (so it never cuts through the inside), straight otherwise.
-inline Vec3 Morph(Domain a, const Vec3& wa, Domain b, const Vec3& wb, double s) {
-  Vec3 p = wa + (wb - wa) * s;
-  auto spherical = [](Domain d) { return d == Domain::Hemisphere || d == Domain::Sphere; };
-  if (spherical(a) && spherical(b)) {
-    double len = glm::length(p);
-    if (len > 1e-6) return p / len;
-  }
-  return p;
-}
-
-}  // namespace warpreel

@@ -12,7 +12,9 @@ namespace {
 
 constexpr std::string_view kTopKeys[] = {"title", "points", "stage", "panel", "view", "highlight"};
 constexpr std::string_view kPointKeys[] = {"pattern", "count", "seed", "u"};
-constexpr std::string_view kStageKeys[] = {"warp", "label", "hold", "transition", "precision", "integrand"};
+constexpr std::string_view kStageKeys[] = {"warp",      "label",     "hold", "transition",
+                                           "precision", "integrand", "move"};
+constexpr std::string_view kMoves[] = {"straight", "roll_press"};
 constexpr std::string_view kPanelKeys[] = {"title", "stage", "view"};
 constexpr std::string_view kViewKeys[] = {"elevation", "azimuth", "orbit", "scale", "grid_lines",
                                           "grid_resolution", "dot_radius", "axes"};
@@ -91,7 +93,13 @@ Stage StageAt(const toml::node& node) {
     if (key == "label") stage.label = TextAt(v, key, kMaxTextBytes);
     else if (key == "hold") stage.hold = SecondsAt(v, key);
     else if (key == "transition") stage.transition = SecondsAt(v, key);
-    else if (key == "precision") {
+    else if (key == "move") {
+      const std::string& m = StringAt(v, key);
+      auto it = std::find(std::begin(kMoves), std::end(kMoves), m);
+      if (it == std::end(kMoves))
+        FailAt(v.source(), "unknown move \"{}\"{}", m, DidYouMean(m, kMoves));
+      stage.move = static_cast<Move>(it - std::begin(kMoves));
+    } else if (key == "precision") {
       const std::string& p = StringAt(v, key);
       if (p != "double" && p != "float")
         FailAt(v.source(), "precision must be \"double\" or \"float\", not \"{}\"", p);
@@ -152,6 +160,19 @@ std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& o
   if (length == 0 && stages.size() > 1)
     FailAt(owner, "every hold and transition is 0, so only the last of the {} stages would be seen; give one a hold",
            stages.size());
+  // The roll and press starts from the square and ends on a sphere
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (stages[i].move != Move::RollPress) continue;
+    const toml::node& at = *list[i].as_table()->get("move");
+    if (i == 0)
+      FailAt(at.source(),
+             "the first stage has no move into it; move = \"roll_press\" belongs to a later stage");
+    const Domain from = stages[i - 1].warp->domain(), to = stages[i].warp->domain();
+    if (from != Domain::Square || (to != Domain::Hemisphere && to != Domain::Sphere))
+      FailAt(at.source(),
+             "move = \"roll_press\" rolls a square onto a hemisphere or sphere, not {} onto {}",
+             stages[i - 1].warp->name(), stages[i].warp->name());
+  }
   // Keyframe times count from the start of the stage's transition (its hold, for the first)
   for (std::size_t i = 0; i < stages.size(); ++i) {
     double span = (i == 0 ? 0.0 : stages[i].transition) + stages[i].hold;

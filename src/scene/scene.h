@@ -15,6 +15,9 @@ namespace warpreel {
 
 enum class Precision { Double, Float };
 enum class Easing { Linear, Smooth, Cubic };
+/// How a stage's points travel into it: straight (along the sphere between spherical stages), or
+/// rolled into a cylinder and pressed onto the sphere (from a square onto a hemisphere or sphere).
+enum class Move { Straight, RollPress };
 
 /// A parameter value at a time; t is seconds from the start of the stage's transition.
 struct Keyframe {
@@ -34,6 +37,7 @@ struct Stage {
   std::string label;        ///< drawn with the stage; defaults to the warp's name
   double hold = 1.0;        ///< seconds shown still
   double transition = 1.5;  ///< seconds of the move into this stage (ignored for the first)
+  Move move = Move::Straight;  ///< how the points travel into this stage
   WarpParams params;
   std::vector<ParamTrack> tracks;  ///< keyframed parameters
   Precision precision = Precision::Double;
