@@ -169,3 +169,26 @@ rate = { keys = [[0, 1], [1.5, 3]] }
   CHECK(composer.times(4.2) != composer.times(4.4));  // the rate still changing
   CHECK(composer.times(5.6) == composer.times(5.9));  // past the last key: the rate holds
 }
+
+TEST_CASE("every text of every built-in scene is at least 11 px at draft size", "[anim][render]") {
+  // Every frame of a draft (854x480, 15 fps) and every stage's still
+  for (const std::string& name : BuiltinSceneNames()) {
+    Scene scene = LoadScene(name, {});
+    StageCache cache(scene);
+    Composer composer(cache, 854, 480);
+    float smallest = 1e9f;
+    std::string text;
+    auto check = [&](const DrawList& list) {
+      for (const DrawItem& item : list.items)
+        if (const auto* t = std::get_if<Text>(&item); t && t->size < smallest)
+          smallest = t->size, text = t->utf8;
+    };
+    const int n = FrameCount(composer.duration(), 15);
+    for (int f = 0; f < n; ++f) check(composer.frame(f / 15.0));
+    for (std::size_t p = 0; p < scene.panels.size(); ++p)
+      for (std::size_t k = 0; k < scene.panels[p].stages.size(); ++k)
+        check(composer.still(static_cast<int>(p), static_cast<int>(k)));
+    INFO(name << ": \"" << text << "\" at " << smallest << " px");
+    CHECK(smallest >= 11.0f);
+  }
+}

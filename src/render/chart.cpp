@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "render/ticks.h"
+
 namespace warpreel {
 namespace {
 
@@ -97,14 +99,13 @@ void DrawChart(const ChartPanel& chart, const ChartData& data, double t, double 
     list.items.emplace_back(Rect{Vec2f(x0 + i * bar_w + 0.5f * px, plot_y1 - h),
                                  Vec2f(x0 + (i + 1) * bar_w - 0.5f * px, plot_y1), kBar});
   }
-  // The axis with five ticks
+  // The axis, with ticks at round numbers
   list.items.emplace_back(
       Polyline{{Vec2f(x0, plot_y1), Vec2f(x1, plot_y1)}, kAxis, 1.5f * px, false, 0});
-  for (int i = 0; i <= 4; ++i) {
-    double v = range[0] + (range[1] - range[0]) * i / 4;
-    VerticalLine(sx(v), plot_y1, plot_y1 + 6 * px, kAxis, 1.5f * px, 0, list);
-    list.items.emplace_back(Text{Vec2f(sx(v), plot_y1 + text_h * 1.0), fmt::format("{:.3g}", v),
-                                 19 * px, kAxis, TextAnchor::Center, false});
+  for (const AxisTick& tick : NiceTicks(range[0], range[1])) {
+    VerticalLine(sx(tick.value), plot_y1, plot_y1 + 6 * px, kAxis, 1.5f * px, 0, list);
+    list.items.emplace_back(Text{Vec2f(sx(tick.value), plot_y1 + text_h * 1.0), tick.text,
+                                 kSmallText * px, kAxis, TextAnchor::Center, false});
   }
   // Markers: the truth, the running mean, and the mean the seed predicts when it differs
   double mean = 0;
@@ -126,7 +127,7 @@ void DrawChart(const ChartPanel& chart, const ChartData& data, double t, double 
   double cx = (x0 + x1) / 2, y = plot_y1 + 2.3 * text_h;
   auto line = [&](std::string s, Rgba c) {
     list.items.emplace_back(
-        Text{Vec2f(cx, y), std::move(s), 22 * px, c, TextAnchor::Center, false});
+        Text{Vec2f(cx, y), std::move(s), kSmallText * px, c, TextAnchor::Center, false});
     y += 1.2 * text_h;
   };
   line(fmt::format("N = {} samples,  {} of {} estimates",
@@ -159,8 +160,8 @@ void DrawChart(const ChartPanel& chart, const ChartData& data, double t, double 
          Rgba{0.7f, 0.72f, 0.78f, 0.9f});
   }
   if (!chart.label.empty())
-    list.items.emplace_back(
-        Text{Vec2f(cx, y0 + 0.2 * text_h), chart.label, 20 * px, kAxis, TextAnchor::Center, false});
+    list.items.emplace_back(Text{Vec2f(cx, y0 + 0.2 * text_h), chart.label, kSmallText * px, kAxis,
+                                 TextAnchor::Center, false});
 }
 
 }  // namespace warpreel

@@ -298,7 +298,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   if (!panel.title.empty() && scene.panels.size() > 1)
     list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px,
                                  kText, TextAnchor::Center, true});
-  float label_size = (scene.panels.size() > 2 ? 24.0f : 32.0f) * px;
+  float label_size = (scene.panels.size() > 2 ? kSmallText : 32.0f) * px;
   auto label = [&](const Stage& stage, float alpha) {
     Rgba c = kText;
     c.a = alpha;
@@ -316,7 +316,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
         Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
              fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(),
                          e.mean, stage.integrand->integral, e.variance),
-             label_size * 0.72f, c, TextAnchor::Center, false});
+             kSmallText * px, c, TextAnchor::Center, false});
   };
   float alpha_a = static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0));
   float alpha_b =

@@ -63,6 +63,10 @@ struct Rect {
 enum class TextAnchor { Left, Center, Right };
 
 /// A line of UTF-8 text; p is the anchor point on the baseline.
+/// The smallest text size drawn, in px of a 1080-line frame, scaled with the frame like every
+/// size: 11.1 px at 854×480, so that every text stays legible in a draft.
+inline constexpr float kSmallText = 25;
+
 struct Text {
   Vec2f p;
   std::string utf8;

@@ -75,7 +75,8 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
       for (double z : {0.5, 0.866}) AddPath(Circle(z, std::sqrt(1 - z * z)), camera, faint, w * 0.7f, true, list, 5 * px);
       AddPath({{0, 0, 0}, {0, 0, 1.18}}, camera, c, w, false, list);
       Vec2 tip = camera.Project({0, 0, 1.24});
-      list.items.emplace_back(Text{Vec2f(tip), "n", 22 * px, Faded(kGuide, 0.8f * alpha), TextAnchor::Center, false});
+      list.items.emplace_back(Text{Vec2f(tip), "n", kSmallText * px, Faded(kGuide, 0.8f * alpha),
+                                   TextAnchor::Center, false});
       break;
     }
     case Domain::Sphere: {

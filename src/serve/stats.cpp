@@ -145,8 +145,8 @@ DrawList HistogramDrawList(const ViewedStage& v, const StageStats& stats, int wi
   draw_map(observed, x0, fmt::format("observed: {} independent samples", r.samples));
   draw_map(expected, x0 + map_w + gap, "expected: the pdf integrated over each cell");
   list.items.emplace_back(Text{Vec2f(width / 2.0f, height - 18 * px),
-                               "brightness: square root of the count, one scale for both", 20 * px,
-                               dim, TextAnchor::Center, false});
+                               "brightness: square root of the count, one scale for both",
+                               kSmallText * px, dim, TextAnchor::Center, false});
   return list;
 }
 
