@@ -207,3 +207,22 @@ TEST_CASE("the roll and press is only for a square onto a hemisphere or sphere",
   CHECK(ok.panels[0].stages[1].move == Move::RollPress);
   CHECK(ok.panels[0].stages[0].move == Move::Straight);
 }
+
+TEST_CASE("a point whose target lies across the seam from it goes the short way round", "[move]") {
+  // A target whose phi is not 2 pi u2 (a scene's own warp may offset it): from u2 = 0.99 to
+  // phi = 0.01 turns is 0.02 turns forward across the seam at phi = 0, and the point stays near
+  // the one going to 0.99 turns; the long way round would take it across the whole sheet
+  RollPress roll(Domain::Hemisphere, 2, true);
+  const Vec3 wa(0.2, 0.98, 0);  // u1 = 0.6, u2 = 0.99
+  auto target = [](double turns) {
+    double r = std::sqrt(1 - 0.36), phi = 2 * M_PI * turns;
+    return Vec3(r * std::cos(phi), r * std::sin(phi), 0.6);
+  };
+  double apart = 0;
+  for (int k = 0; k <= 1000; ++k)
+    apart = std::max(apart, glm::length(roll(wa, target(0.01), k / 1000.0) -
+                                        roll(wa, target(0.99), k / 1000.0)));
+  // (0.126 apart on the cylinder, 0.02 turns of the unit circle; the long way, 2.3)
+  CHECK(apart < 0.2);
+  CHECK(roll(wa, target(0.01), 1) == target(0.01));
+}
