@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "render/colormap.h"
+#include "render/move.h"
 #include "render/outlines.h"
 
 namespace warpreel {
@@ -249,11 +250,11 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   thread_local std::vector<std::pair<double, int>> order;
   world.resize(n), order.resize(n);
   const Embedding embed_a(a, pa), embed_b(b, pb);
-  const Domain domain_a = embed_a.domain(), domain_b = embed_b.domain();
+  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
   bool sorted = true;  // as the ids ascend, the pairs are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
     Vec3 wa = embed_a(xa[i]);
-    world[i] = state.a == state.b ? wa : Morph(domain_a, wa, domain_b, embed_b(xb[i]), state.s);
+    world[i] = state.a == state.b ? wa : move(wa, embed_b(xb[i]), state.s);
     double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
@@ -297,7 +298,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   if (!panel.title.empty() && scene.panels.size() > 1)
     list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px,
                                  kText, TextAnchor::Center, true});
-  float label_size = (scene.panels.size() > 2 ? 24.0f : 32.0f) * px;
+  float label_size = (scene.panels.size() > 2 ? kSmallText : 32.0f) * px;
   auto label = [&](const Stage& stage, float alpha) {
     Rgba c = kText;
     c.a = alpha;
@@ -315,7 +316,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
         Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
              fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(),
                          e.mean, stage.integrand->integral, e.variance),
-             label_size * 0.72f, c, TextAnchor::Center, false});
+             kSmallText * px, c, TextAnchor::Center, false});
   };
   float alpha_a = static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0));
   float alpha_b =

@@ -14,8 +14,9 @@ namespace {
 constexpr std::string_view kTopKeys[] = {"title", "points", "warp",     "stage",
                                          "panel", "view",   "highlight"};
 constexpr std::string_view kPointKeys[] = {"pattern", "count", "seed", "u"};
-constexpr std::string_view kStageKeys[] = {"warp",       "label",     "hold",
-                                           "transition", "precision", "integrand"};
+constexpr std::string_view kStageKeys[] = {"warp",      "label",     "hold", "transition",
+                                           "precision", "integrand", "move"};
+constexpr std::string_view kMoves[] = {"straight", "roll_press"};
 constexpr std::string_view kPanelKeys[] = {"title", "stage", "view"};
 constexpr std::string_view kViewKeys[] = {"elevation",  "azimuth",         "orbit",      "scale",
                                           "grid_lines", "grid_resolution", "dot_radius", "axes"};
@@ -90,13 +91,16 @@ Stage StageAt(const toml::node& node, const WarpLookup& warps) {
     RejectUnknownKey(k, v, allowed, fmt::format("a {} stage", name));
     std::string_view key = k.str();
     if (key == "warp") continue;
-    if (key == "label")
-      stage.label = StringAt(v, key);
-    else if (key == "hold")
-      stage.hold = SecondsAt(v, key);
-    else if (key == "transition")
-      stage.transition = SecondsAt(v, key);
-    else if (key == "precision") {
+    if (key == "label") stage.label = TextAt(v, key, kMaxTextBytes);
+    else if (key == "hold") stage.hold = SecondsAt(v, key);
+    else if (key == "transition") stage.transition = SecondsAt(v, key);
+    else if (key == "move") {
+      const std::string& m = StringAt(v, key);
+      auto it = std::find(std::begin(kMoves), std::end(kMoves), m);
+      if (it == std::end(kMoves))
+        FailAt(v.source(), "unknown move \"{}\"{}", m, DidYouMean(m, kMoves));
+      stage.move = static_cast<Move>(it - std::begin(kMoves));
+    } else if (key == "precision") {
       const std::string& p = StringAt(v, key);
       if (p != "double" && p != "float")
         FailAt(v.source(), "precision must be \"double\" or \"float\", not \"{}\"", p);
@@ -165,6 +169,19 @@ std::vector<Stage> StagesAt(const toml::node& node, const toml::source_region& o
            "every hold and transition is 0, so only the last of the {} stages would be seen; give "
            "one a hold",
            stages.size());
+  // The roll and press starts from the square and ends on a sphere
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (stages[i].move != Move::RollPress) continue;
+    const toml::node& at = *list[i].as_table()->get("move");
+    if (i == 0)
+      FailAt(at.source(),
+             "the first stage has no move into it; move = \"roll_press\" belongs to a later stage");
+    const Domain from = stages[i - 1].warp->domain(), to = stages[i].warp->domain();
+    if (from != Domain::Square || (to != Domain::Hemisphere && to != Domain::Sphere))
+      FailAt(at.source(),
+             "move = \"roll_press\" rolls a square onto a hemisphere or sphere, not {} onto {}",
+             stages[i - 1].warp->name(), stages[i].warp->name());
+  }
   // Keyframe times count from the start of the stage's transition (its hold, for the first)
   for (std::size_t i = 0; i < stages.size(); ++i) {
     double span = (i == 0 ? 0.0 : stages[i].transition) + stages[i].hold;
@@ -294,9 +311,9 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   scene.name = name;
   scene.source = source;
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
-  if (const toml::node* title = root.get("title")) scene.title = StringAt(*title, "title");
-  if (const toml::node* points = root.get("points"))
-    ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
+  if (const toml::node* title = root.get("title"))
+    scene.title = TextAt(*title, "title", kMaxTextBytes);
+  if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   if (const toml::node* own = root.get("warp")) scene.warps = OwnWarpsAt(*own);
   const WarpLookup warps{scene.warps};
@@ -319,7 +336,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       }
       for (auto&& [k, v] : t) RejectUnknownKey(k, v, kPanelKeys, "a [[panel]]");
       Panel panel;
-      if (const toml::node* title = t.get("title")) panel.title = StringAt(*title, "title");
+      if (const toml::node* title = t.get("title"))
+        panel.title = TextAt(*title, "title", kMaxTextBytes);
       const toml::node* s = t.get("stage");
       if (!s) FailAt(t.source(), "this panel has no [[panel.stage]]");
       panel.stages = StagesAt(*s, t.source(), warps);
