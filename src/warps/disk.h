@@ -9,9 +9,9 @@ namespace warpreel {
 /// Polar map: r = sqrt(u1), phi = 2 pi u2. Simple, but squashes cells near the centre.
 template <typename T>
 Vec2T<T> SampleUniformDiskPolar(Vec2T<T> u) {
-  T r = std::sqrt(u[0]);
+  T r = sqrt(u[0]);
   T phi = 2 * Pi<T> * u[1];
-  return {r * std::cos(phi), r * std::sin(phi)};
+  return {r * cos(phi), r * sin(phi)};
 }
 
 inline Vec2 InvertUniformDiskPolarSample(Vec2 p) {
@@ -29,14 +29,14 @@ Vec2T<T> SampleUniformDiskConcentric(Vec2T<T> u) {
   if (o.x == 0 && o.y == 0) return {0, 0};
   // Apply the concentric mapping: the larger coordinate is the radius
   T r, theta;
-  if (std::abs(o.x) > std::abs(o.y)) {
+  if (abs(o.x) > abs(o.y)) {
     r = o.x;
     theta = Pi<T> / 4 * (o.y / o.x);
   } else {
     r = o.y;
     theta = Pi<T> / 2 - Pi<T> / 4 * (o.x / o.y);
   }
-  return {r * std::cos(theta), r * std::sin(theta)};
+  return {r * cos(theta), r * sin(theta)};
 }
 
 inline Vec2 InvertUniformDiskConcentricSample(Vec2 p) {

@@ -15,7 +15,7 @@ namespace warpreel {
 /// Exponential variate of rate lambda by inversion: -log(1 - u) / lambda (seed, "Via inverse CDF").
 template <typename T>
 T SampleExponential(T u, T rate) {
-  return -std::log1p(-std::min(u, OneMinusEpsilon<T>)) / rate;
+  return -log1p(-std::min(u, OneMinusEpsilon<T>)) / rate;
 }
 inline double ExponentialPdf(double x, double rate) {
   return x >= 0 ? rate * std::exp(-rate * x) : 0.0;
@@ -29,7 +29,7 @@ inline double InvertExponentialSample(double x, double rate) {
 template <typename T>
 T SampleRayleigh(T u, T rate) {
   u = std::clamp(u, std::numeric_limits<T>::min(), OneMinusEpsilon<T>);
-  return std::sqrt(-2 * std::log1p(-u)) / std::sqrt(rate);
+  return sqrt(-2 * log1p(-u)) / sqrt(rate);
 }
 inline double RayleighPdf(double r, double rate) {
   return r >= 0 ? rate * r * std::exp(-rate * r * r / 2) : 0.0;
@@ -43,7 +43,7 @@ template <typename T>
 Vec2T<T> SampleBoxMuller(Vec2T<T> u) {
   T r = SampleRayleigh(u[1], T(1));
   T phi = 2 * Pi<T> * u[0];
-  return {r * std::cos(phi), r * std::sin(phi)};
+  return {r * cos(phi), r * sin(phi)};
 }
 inline double BoxMullerPdf(Vec2 p) {
   return std::exp(-(p.x * p.x + p.y * p.y) / 2) / (2 * Pi<double>);
@@ -178,7 +178,8 @@ struct GaussianInverseCdf3D {
   static constexpr std::array<ParamSpec, 0> kParams{};
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams&) {
-    auto axis = [](T v) { return T(InverseNormalCdf(double(ClampNormalUniform(v)))); };
+    // Computed in double for every T; a Dual takes normal_cdf.h's overload with the derivative
+    auto axis = [](T v) { return T(InverseNormalCdf(ClampNormalUniform(v))); };
     return {axis(u[0]), axis(u[1]), axis(u[2])};
   }
   static double Pdf(const Vec3& x, const WarpParams&) { return StandardNormal3Pdf(x); }

@@ -15,7 +15,7 @@ Vec3T<T> SampleUniformHemisphere(Vec2T<T> u) {
   T z = u[0];
   T r = SafeSqrt(OneMinusSqr(z));
   T phi = 2 * Pi<T> * u[1];
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  return {r * cos(phi), r * sin(phi), z};
 }
 inline double UniformHemispherePdf() { return 1 / (2 * Pi<double>); }
 inline Vec2 InvertUniformHemisphereSample(const Vec3& w) {
@@ -28,10 +28,10 @@ inline Vec2 InvertUniformHemisphereSample(const Vec3& w) {
 template <typename T>
 Vec3T<T> SampleCosineHemisphere(Vec2T<T> u) {
   T z2 = std::max(u[0], std::numeric_limits<T>::min());
-  T z = std::sqrt(z2);
+  T z = sqrt(z2);
   T r = SafeSqrt(T(1) - z2);
   T phi = 2 * Pi<T> * u[1];
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  return {r * cos(phi), r * sin(phi), z};
 }
 inline double CosineHemispherePdf(double cos_theta) { return std::max(cos_theta, 0.0) * InvPi<double>; }
 inline Vec2 InvertCosineHemisphereSample(const Vec3& w) {
@@ -45,7 +45,7 @@ Vec3T<T> SampleUniformSphere(Vec2T<T> u) {
   T z = u[0] < T(0.5) ? T(1) - 2 * u[0] : -(2 * u[0] - T(1));
   T r = SafeSqrt(4 * u[0] * (T(1) - u[0]));  // sin(theta) = sqrt((1 - z)(1 + z))
   T phi = 2 * Pi<T> * u[1];
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  return {r * cos(phi), r * sin(phi), z};
 }
 inline double UniformSpherePdf() { return 1 / (4 * Pi<double>); }
 inline Vec2 InvertUniformSphereSample(const Vec3& w) {

@@ -14,9 +14,9 @@ namespace warpreel {
 /// nearest quarter first (u - k/4 is exact), so cos(2 pi 0.25) is 0, not 6e-17 (float: -4e-8).
 template <typename T>
 Vec2T<T> SinCos2Pi(T u) {
-  T k = std::nearbyint(4 * u), f = u - k / 4;
-  T s = std::sin(2 * Pi<T> * f), c = std::cos(2 * Pi<T> * f);
-  switch (int(k) & 3) {
+  T k = nearbyint(4 * u), f = u - k / 4;
+  T s = sin(2 * Pi<T> * f), c = cos(2 * Pi<T> * f);
+  switch (int(ValueOf(k)) & 3) {
     case 0:
       return {s, c};
     case 1:
@@ -39,7 +39,7 @@ struct TrowbridgeReitz {
   /// float, instead of 3 pi/2 and pi/2.
   T SamplePhi(T u) const {
     Vec2T<T> sc = SinCos2Pi(u);
-    T phi = std::atan2(alpha_y * sc.x, alpha_x * sc.y);
+    T phi = atan2(alpha_y * sc.x, alpha_x * sc.y);
     return phi < 0 ? phi + 2 * Pi<T> : phi;
   }
 
@@ -47,14 +47,14 @@ struct TrowbridgeReitz {
   Vec3T<T> SampleWm(Vec2T<T> u) const {
     // (cos, sin) of SamplePhi(u1): the direction of (ax cos 2 pi u1, ay sin 2 pi u1)
     Vec2T<T> sc = SinCos2Pi(u[0]);
-    T len = std::hypot(alpha_x * sc.y, alpha_y * sc.x);
+    T len = hypot(alpha_x * sc.y, alpha_y * sc.x);
     T cos_phi = alpha_x * sc.y / len, sin_phi = alpha_y * sc.x / len;
     // tan^2(theta) = u2 / ((1 - u2)(cos^2 phi / ax^2 + sin^2 phi / ay^2)), the seed's theta_m
     T u2 = std::min(u[1], OneMinusEpsilon<T>);
     T tan2_theta = u2 / ((1 - u2) * (Sqr(cos_phi / alpha_x) + Sqr(sin_phi / alpha_y)));
     // cos and sin from tan^2: sqrt(1 - cos^2) loses the whole lobe in float at alpha = 1e-4
-    T cos_theta = 1 / std::sqrt(1 + tan2_theta);
-    T sin_theta = std::sqrt(tan2_theta) * cos_theta;
+    T cos_theta = 1 / sqrt(1 + tan2_theta);
+    T sin_theta = sqrt(tan2_theta) * cos_theta;
     return {sin_theta * cos_phi, sin_theta * sin_phi, cos_theta};
   }
 
@@ -65,17 +65,17 @@ struct TrowbridgeReitz {
   /// its cancellations near the rim is rewritten below as a product of non-negative factors.
   Vec3T<T> SampleVisibleWm(Vec3T<T> wi, Vec2T<T> u) const {
     // Stretch wi into the hemisphere configuration (alpha = 1) and build a frame around it
-    Vec3T<T> wh = glm::normalize(Vec3T<T>(alpha_x * wi.x, alpha_y * wi.y, wi.z));
-    T rho = std::hypot(wh.x, wh.y);
+    Vec3T<T> wh = Normalize(Vec3T<T>(alpha_x * wi.x, alpha_y * wi.y, wi.z));
+    T rho = hypot(wh.x, wh.y);
     Vec3T<T> t1 = rho > 0 ? Vec3T<T>(-wh.y / rho, wh.x / rho, 0) : Vec3T<T>(1, 0, 0);
-    Vec3T<T> t2 = glm::cross(wh, t1);
+    Vec3T<T> t2 = CrossProduct(wh, t1);
     // Uniform point (d1, d2) = r (cos, sin)(2 pi u1) on the unit disk
     T u2 = std::min(u[1], OneMinusEpsilon<T>), one_minus_r2 = 1 - u2;
-    T r = std::sqrt(u2), one_minus_r = one_minus_r2 / (1 + r);
+    T r = sqrt(u2), one_minus_r = one_minus_r2 / (1 + r);
     Vec2T<T> sc = SinCos2Pi(u[0]), half = SinCos2Pi(u[0] / 2);
     T d1 = r * sc.y, d2 = r * sc.x;
     // Half chord a = sqrt((1 - d1)(1 + d1)), with 1 -+ d1 = (1 - r) + 2 r sin^2, cos^2(phi/2)
-    T a = std::sqrt((one_minus_r + 2 * r * Sqr(half.x)) * (one_minus_r + 2 * r * Sqr(half.y)));
+    T a = sqrt((one_minus_r + 2 * r * Sqr(half.x)) * (one_minus_r + 2 * r * Sqr(half.y)));
     // Squash the lower half-disk onto the projection of the visible hemisphere
     T s = (1 + wh.z) / 2;
     T p2 = (1 - s) * a + s * d2;
@@ -83,13 +83,13 @@ struct TrowbridgeReitz {
     // (a - d2)(a + d2) = 1 - r^2 used for whichever factor would cancel
     T a_minus = d2 > 0 ? one_minus_r2 / (a + d2) : a - d2;
     T a_plus = d2 < 0 ? one_minus_r2 / (a - d2) : a + d2;
-    T c = std::sqrt(s * a_minus * (2 * (1 - s) * a + s * a_plus));
+    T c = sqrt(s * a_minus * (2 * (1 - s) * a + s * a_plus));
     Vec3T<T> nh = d1 * t1 + p2 * t2 + c * wh;
     // nh.z = rho p2 + wh.z c cancels for p2 < 0; with rho^2 + wh.z^2 = 1 it equals
     // s (a + d2)(wh.z a - p2) / (wh.z c - rho p2), a product of non-negative factors
     if (p2 < 0) nh.z = s * a_plus * (wh.z * a - p2) / (wh.z * c - rho * p2);
     // Unstretch the normal back to the ellipsoid configuration
-    return glm::normalize(Vec3T<T>(alpha_x * nh.x, alpha_y * nh.y, std::max(nh.z, T(0))));
+    return Normalize(Vec3T<T>(alpha_x * nh.x, alpha_y * nh.y, std::max(nh.z, T(0))));
   }
 };
 
@@ -228,7 +228,7 @@ struct GgxVndf {
   }
   template <typename T>
   static Vec3T<T> Sample(const T* u, const WarpParams& params) {
-    Vec3T<T> wi = glm::normalize(Vec3T<T>(params.vector(kWi)));
+    Vec3T<T> wi = Normalize(Vec3T<T>(params.vector(kWi)));
     return TrowbridgeReitz<T>{T(params.scalar(kAlphaXSlot)), T(params.scalar(kAlphaYSlot))}
         .SampleVisibleWm(wi, Vec2T<T>(u[0], u[1]));
   }

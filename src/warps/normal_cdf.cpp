@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "math/dual.h"
+
 namespace warpreel {
 namespace {
 
@@ -67,17 +69,17 @@ constexpr double kF7[3] = {1.0, 2.4197894225e-1, 1.2258202635e-2};
 template <typename T, int NA, int NB, int NC, int ND, int NE, int NF>
 T As241(T u, const double (&a)[NA], const double (&b)[NB], const double (&c)[NC],
         const double (&d)[ND], const double (&e)[NE], const double (&f)[NF]) {
-  if (std::isnan(u)) return u;
+  if (std::isnan(ValueOf(u))) return u;
   // q = u - 1/2 is exact for u in [1/4, 1]; the central rational function in r = 0.425^2 - q^2
   T q = u - T(0.5);
-  if (std::abs(q) <= T(0.425)) {
+  if (abs(q) <= T(0.425)) {
     T r = T(0.180625) - q * q;
     return q * Poly(a, r) / Poly(b, r);
   }
   // Tails: work on the smaller of u and 1 - u (1 - u is exact here), clamped away from 0
   T tail = q < 0 ? u : T(1) - u;
   tail = std::clamp(tail, std::numeric_limits<T>::denorm_min(), T(1));
-  T r = std::sqrt(-std::log(tail));
+  T r = sqrt(-log(tail));
   T x =
       r <= T(5) ? Poly(c, r - T(1.6)) / Poly(d, r - T(1.6)) : Poly(e, r - T(5)) / Poly(f, r - T(5));
   return q < 0 ? -x : x;
@@ -94,6 +96,13 @@ double InverseNormalCdfFast(double u) {
 }
 float InverseNormalCdfFast(float u) {
   return As241(u, kA7, kB7, kC7, kD7, kE7, kF7);
+}
+
+double InverseNormalCdfDerivative(double u) {
+  return As241(Dual<1>::Variable(u, 0), kA16, kB16, kC16, kD16, kE16, kF16).d[0];
+}
+double InverseNormalCdfFastDerivative(double u) {
+  return As241(Dual<1>::Variable(u, 0), kA7, kB7, kC7, kD7, kE7, kF7).d[0];
 }
 
 double NormalCdf(double x) {

@@ -6,6 +6,8 @@
 // -1 (u < 2^-25 in float). Wichura's AS241 works on min(u, 1 - u) itself, so it keeps full
 // relative precision down to the smallest positive double.
 
+#include "math/dual.h"
+
 namespace warpreel {
 
 /// Phi^-1(u), Wichura 1988, AS241 PPND16: relative error at most 8e-16 over all of (0, 1) (a
@@ -22,6 +24,23 @@ double InverseNormalCdf(double u);
 /// value of the type (float: -14.12).
 double InverseNormalCdfFast(double u);
 float InverseNormalCdfFast(float u);
+
+/// d/du of InverseNormalCdf and InverseNormalCdfFast in double: the derivative of the rational
+/// functions as computed (AS241 run on a dual number), so that a warp's Jacobian is that of the
+/// map it samples. For PPND16 it equals 1 / phi(Phi^-1(u)) to about 1e-15; for PPND7 it differs
+/// from that by the approximation's own error, about 1e-6. 0 where u is clamped (0 and 1).
+double InverseNormalCdfDerivative(double u);
+double InverseNormalCdfFastDerivative(double u);
+
+/// The quantiles of a dual number: the derivatives by the chain rule.
+template <int N>
+Dual<N> InverseNormalCdf(const Dual<N>& u) {
+  return ChainRule(u, InverseNormalCdf(u.v), InverseNormalCdfDerivative(u.v));
+}
+template <int N>
+Dual<N> InverseNormalCdfFast(const Dual<N>& u) {
+  return ChainRule(u, InverseNormalCdfFast(u.v), InverseNormalCdfFastDerivative(u.v));
+}
 
 /// Phi(x) = erfc(-x / sqrt 2) / 2, with full relative precision in the lower tail.
 double NormalCdf(double x);

@@ -33,7 +33,7 @@ Vec3T<T> SampleHenyeyGreenstein(Vec2T<T> u, T g) {
   T b = g >= 0 ? (1 - g) + g * w : 1 - g * v;
   T one_minus_cos = 2 * Sqr(1 - g) * v * a / (t * t);
   T one_plus_cos = 2 * Sqr(1 + g) * w * b / (t * t);
-  T sin_theta = 2 * ((1 - g) * (1 + g)) * std::sqrt(v * w * a * b) / (t * t);
+  T sin_theta = 2 * ((1 - g) * (1 + g)) * sqrt(v * w * a * b) / (t * t);
   return SphericalDirection(sin_theta, (one_plus_cos - one_minus_cos) / 2, 2 * Pi<T> * u[1]);
 }
 /// 1 + g^2 - 2 g cos as (1 - g)^2 + 2 g (1 - cos) or (1 + g)^2 - 2 g (1 + cos): no cancellation.
@@ -58,9 +58,9 @@ inline Vec2 InvertHenyeyGreensteinSample(const Vec3& w, double g) {
 /// exact for kappa -> 0 and cannot overflow for large kappa (kappa = 1e4: expm1 = -1).
 template <typename T>
 Vec3T<T> SampleVonMisesFisher(Vec2T<T> u, T kappa) {
-  T one_minus_cos = kappa > 0 ? -std::log1p(u[0] * std::expm1(-2 * kappa)) / kappa : 2 * u[0];
+  T one_minus_cos = kappa > 0 ? -log1p(u[0] * expm1(-2 * kappa)) / kappa : 2 * u[0];
   one_minus_cos = std::clamp(one_minus_cos, T(0), T(2));
-  T sin_theta = std::sqrt(one_minus_cos * (2 - one_minus_cos));
+  T sin_theta = sqrt(one_minus_cos * (2 - one_minus_cos));
   return SphericalDirection(sin_theta, 1 - one_minus_cos, 2 * Pi<T> * u[1]);
 }
 /// kappa / (2 pi (1 - e^(-2 kappa))) e^(kappa (cos - 1)) per steradian; 1/(4 pi) at kappa = 0.

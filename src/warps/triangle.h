@@ -44,7 +44,7 @@ inline Vec2 InvertTriangleBarycentricNaiveSample(Vec2 b) {
 /// b_p = 1 - s, b_q = u2 s, b_r = (1 - u2) s with s = sqrt(1 - u1).
 template <typename T>
 Vec3T<T> SampleTriangleBarycentricSqrt(Vec2T<T> u) {
-  T s = std::sqrt(T(1) - u[0]);
+  T s = sqrt(T(1) - u[0]);
   return {T(1) - s, u[1] * s, (T(1) - u[1]) * s};
 }
 inline Vec2 InvertTriangleBarycentricSqrtSample(Vec2 b) {
