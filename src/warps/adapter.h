@@ -57,6 +57,23 @@ class WarpOf final : public Warp {
     if constexpr (requires { W::Invert(x, params); }) return W::Invert(x, params);
     return std::nullopt;
   }
+  /// Sample run on dual numbers, u_i seeded with e_i; a warp of 4 uniforms has no square
+  /// Jacobian, and gives none.
+  std::optional<std::array<Vec3, 3>> derivatives(std::span<const double> u,
+                                                 const WarpParams& params) const override {
+    if constexpr (W::kDimension == 2 || W::kDimension == 3) {
+      constexpr int N = W::kDimension;
+      std::array<Dual<N>, N> ud;
+      for (int i = 0; i < N; ++i) ud[i] = Dual<N>::Variable(u[i], i);
+      const Vec3T<Dual<N>> x = W::template Sample<Dual<N>>(ud.data(), params);
+      std::array<Vec3, 3> columns{};
+      for (int i = 0; i < N; ++i) columns[i] = {x.x.d[i], x.y.d[i], x.z.d[i]};
+      return columns;
+    } else {
+      (void)u, (void)params;
+      return std::nullopt;
+    }
+  }
   std::string validate(const WarpParams& p) const override {
     std::string message = ValidateParamRanges(params(), p);
     if constexpr (requires { W::Validate(p); })

@@ -46,6 +46,20 @@ Measure DomainMeasure(Domain d) {
   }
 }
 
+double JacobianDeterminant(Domain d, const std::array<Vec3, 3>& dx) {
+  switch (d) {
+    case Domain::Cube:
+    case Domain::Space:
+      return std::abs(glm::dot(dx[0], glm::cross(dx[1], dx[2])));
+    case Domain::Hemisphere:
+    case Domain::Sphere:
+    case Domain::Triangle:
+      return glm::length(glm::cross(dx[0], dx[1]));
+    default:
+      return std::abs(dx[0].x * dx[1].y - dx[0].y * dx[1].x);
+  }
+}
+
 int DomainDimension(Domain d) {
   switch (d) {
     case Domain::Cube:

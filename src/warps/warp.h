@@ -33,6 +33,11 @@ std::string_view DomainName(Domain d);
 Measure DomainMeasure(Domain d);
 /// Number of coordinates of a sample: 2 for planar domains, 3 otherwise.
 int DomainDimension(Domain d);
+/// How much a map with these Jacobian columns dx/du_i stretches a cell of u, in the domain's
+/// measure: |det| of the 2x2 (x, y) part on planar domains (square, disk, strip, plane), of the
+/// 3x3 on volumes (cube, space), and the area element |dx/du1 x dx/du2| on surfaces (sphere,
+/// hemisphere, triangle). The density the map produces at x(u) is k / this for a k-to-1 map.
+double JacobianDeterminant(Domain d, const std::array<Vec3, 3>& dx);
 
 /// A parameter a warp declares. Everything that reads or sets parameters (the scene loader,
 /// `--set`, keyframes, validation, `serve`'s sliders, `list`, the CSV) reads this, never a name.
