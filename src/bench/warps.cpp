@@ -1,6 +1,6 @@
-// Bench section 1: every warp's cost per sample in float and double, and its largest error
-// against a higher-precision reference over a dense grid of u that includes 0, 1- and the
-// branch points.
+// Bench section 1: every warp's cost per sample in float and double and of its derived density
+// (dual numbers), and its largest error against a higher-precision reference over a dense grid
+// of u that includes 0, 1- and the branch points.
 #include <fmt/format.h>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
@@ -148,6 +148,22 @@ double NsPerSample(const Warp& warp, const WarpParams& params, const std::vector
   return best / double(n) * 1e9;
 }
 
+/// Nanoseconds per derived density 1 / |J(u)|, J from the warp's exact derivatives (dual
+/// numbers), over the first `count` u; nothing for a warp without a square Jacobian.
+std::optional<double> NsPerDerivedDensity(const Warp& warp, const WarpParams& params,
+                                          const std::vector<double>& u, int count, int repeats) {
+  if (!warp.derivatives(std::span<const double>(&u[0], 4), params)) return std::nullopt;
+  double best = BestOf(repeats, [&] {
+    double sum = 0;
+    for (int i = 0; i < count; ++i) {
+      std::span<const double> ui(&u[4 * std::size_t(i)], 4);
+      sum += 1 / JacobianDeterminant(warp.domain(), *warp.derivatives(ui, params));
+    }
+    g_sink = g_sink + sum;
+  });
+  return best / double(count) * 1e9;
+}
+
 std::string DescribeU(const std::array<double, 4>& u, int d) {
   std::string s = "(";
   for (int k = 0; k < d; ++k) {
@@ -196,14 +212,14 @@ void AddQuantileRows(Table& table, int samples, int repeats, int grid) {
   auto fast_f = [](float u) { return InverseNormalCdfFast(u); };
   auto [e16, at16] = error(exact, 0.0);
   table.rows.push_back({Label("Φ⁻¹ AS241 PPND16"), Label("function"), None(),
-                        Number(time(exact, ud), "{:.1f}"), None(), Number(e16, "{:.2g}"),
+                        Number(time(exact, ud), "{:.1f}"), None(), None(), Number(e16, "{:.2g}"),
                         Label(DescribeU({at16}, 1)), Label("Boost long double")});
   auto [ef, atf] = error(fast_f, 0.0f);
   auto [ed, atd] = error(fast_d, 0.0);
   table.rows.push_back({Label("Φ⁻¹ AS241 PPND7 (fast)"), Label("function"),
                         Number(time(fast_f, uf), "{:.1f}"), Number(time(fast_d, ud), "{:.1f}"),
-                        Number(ef, "{:.2g}"), Number(ed, "{:.2g}"), Label(DescribeU({atf}, 1)),
-                        Label("Boost long double")});
+                        None(), Number(ef, "{:.2g}"), Number(ed, "{:.2g}"),
+                        Label(DescribeU({atf}, 1)), Label("Boost long double")});
 }
 
 }  // namespace
@@ -216,8 +232,12 @@ Table WarpTable(const Context& context) {
   table.title =
       "1. Warps: cost per sample and largest error (grid of u with 0, 1-, 1/4, 1/2, 3/4 and "
       "neighbours)";
-  table.columns = {"warp",          "domain",         "ns float",        "ns double",
+  table.columns = {"warp",          "domain",         "ns float",        "ns double", "ns density",
                    "max err float", "max err double", "worst u (float)", "reference"};
+  // The derived density's budget (issue 18): 10k points in at most 2 ms on one thread
+  constexpr int kDensityPoints = 10000;
+  double slowest_density = 0;
+  std::string slowest_warp;
 
   // The same random u for every warp, in both precisions
   Pcg32 rng(1);
@@ -235,10 +255,15 @@ Table WarpTable(const Context& context) {
     const int n = (d == 2 ? 128 : d == 3 ? 24 : 8) / (context.quick ? 2 : 1);
     ErrorResult ef = MaxError<float>(*warp, params, reference, n);
     ErrorResult ed = MaxError<double>(*warp, params, reference, n);
+    const std::optional<double> density =
+        NsPerDerivedDensity(*warp, params, ud, kDensityPoints, repeats);
+    if (density && *density > slowest_density)
+      slowest_density = *density, slowest_warp = warp->name();
     table.rows.push_back(
         {Label(std::string(warp->name())), Label(std::string(DomainName(warp->domain()))),
          Number(NsPerSample(*warp, params, uf, repeats), "{:.1f}"),
-         Number(NsPerSample(*warp, params, ud, repeats), "{:.1f}"), ErrorCell(ef), ErrorCell(ed),
+         Number(NsPerSample(*warp, params, ud, repeats), "{:.1f}"),
+         density ? Number(*density, "{:.1f}") : None(), ErrorCell(ef), ErrorCell(ed),
          Label(DescribeU(ef.worst_u, d)), Label(reference ? "long double" : "double")});
   }
   AddQuantileRows(table, samples, repeats, context.quick ? 64 : 256);
@@ -250,6 +275,12 @@ Table WarpTable(const Context& context) {
       "error: max over the grid and the coordinates of |x - x_ref| / max(1, |x_ref|), absolute on "
       "bounded domains "
       "and relative for large values; x_ref is the same warp in long double at the same u.",
+      fmt::format("ns density: the density derived from the map, 1 / |J(u)| with J from the "
+                  "warp's exact derivatives (dual numbers), best of {} passes over {} random u; "
+                  "— for a warp of 4 uniforms. Slowest: {}, {:.2f} ms for {} points (target: "
+                  "2 ms on one thread).",
+                  repeats, kDensityPoints, slowest_warp, slowest_density * kDensityPoints * 1e-6,
+                  kDensityPoints),
       "A large float error at a branch point means float rounding picked the other branch (e.g. "
       "the fold of "
       "triangle_fold at u1 + u2 = 1), not an inaccurate formula."};
