@@ -7,6 +7,7 @@
 
 #include "anim/timeline.h"
 #include "math/error.h"
+#include "render/stage_points.h"
 #include "scene/load.h"
 #include "stats/jacobian.h"
 #include "stats/pointwise.h"
@@ -194,4 +195,31 @@ TEST_CASE("every mistake in a [[warp]] is an error at its file:line:col", "[form
              Catch::Contains("is a built-in warp's name"));
   CHECK_THAT(ErrorOf(Replace(kCone, "warp = \"cone\"", "warp = \"coen\"")),
              Catch::Contains("unknown warp \"coen\"; did you mean \"cone\"?"));
+}
+
+TEST_CASE("colour by density: each point's derived density relative to uniform", "[formula]") {
+  Scene scene = LoadScene("triangle_formulas");
+  REQUIRE(scene.view.color_density);
+  StageCache cache(scene);
+  const PointSet& points = cache.points();
+  // The corrected map is uniform on its triangle, half the square: twice the square's density
+  const std::vector<double>& fixed = cache.densities(1, 1);
+  const std::vector<double>& naive = cache.densities(0, 1);
+  double lo = 1e300, hi = 0;
+  for (int i = 0; i < points.size(); ++i) {
+    CHECK(fixed[i] == Approx(2).epsilon(1e-4));
+    lo = std::min(lo, naive[i]), hi = std::max(hi, naive[i]);
+    // The naive map's density is 1/(1 - u1): crowded where u1 -> 1, near the vertex p
+    CHECK(naive[i] == Approx(1 / (1 - points.point(i)[0])).epsilon(1e-4));
+  }
+  CHECK(lo < 1.01);
+  CHECK(hi > 30);
+  // The cosine map crowds the pole: cos(theta)/pi against the uniform 1/(2 pi)
+  Scene teaser = LoadScene("cosine_hemisphere");
+  StageCache tc(teaser);
+  const std::vector<Vec3>& w = tc.samples(0, 2);
+  const std::vector<double>& d = tc.densities(0, 2);
+  for (int i = 0; i < tc.points().size(); ++i) CHECK(d[i] == Approx(2 * w[i].z).epsilon(1e-9));
+  CHECK_THAT(ErrorOf(kCone + "\n[view]\ncolor = \"densty\"\n"),
+             Catch::Contains("color is \"u\"") && Catch::Contains("not \"densty\""));
 }

@@ -164,7 +164,9 @@ int RunCheck(const Options& options) {
     PointwiseResult r = PointwiseTest(*c.warp, c.params);
     ++pointwise_tests;
     bool expect_agree = !c.warp->expected_to_fail_check();
-    std::string label = fmt::format("{} {}", c.warp->name(), DescribeParams(*c.warp, c.params));
+    std::string described = DescribeParams(*c.warp, c.params);
+    std::string label = described.empty() ? std::string(c.warp->name())
+                                          : fmt::format("{} {}", c.warp->name(), described);
     if (r.agrees == expect_agree) {
       (r.agrees ? passed : rejected_as_expected)++;
     } else {

@@ -23,8 +23,18 @@ Rgba OklabToSrgb(double L, double a, double b) {
   double r = 4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s;
   double g = -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s;
   double bl = -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s;
-  return {static_cast<float>(EncodeSrgb(r)), static_cast<float>(EncodeSrgb(g)), static_cast<float>(EncodeSrgb(bl)),
-          1.0f};
+  return {static_cast<float>(EncodeSrgb(r)), static_cast<float>(EncodeSrgb(g)),
+          static_cast<float>(EncodeSrgb(bl)), 1.0f};
+}
+
+Rgba ColorOfDensity(double relative) {
+  if (!(relative > 0)) return {0.45f, 0.45f, 0.45f, 1.0f};
+  // t in [0, 1] over log2 in [-2, 2]; lightness and hue both move, so the scale reads in grey too
+  double t = std::clamp(std::log2(relative) / (2 * kDensityLog2Range) + 0.5, 0.0, 1.0);
+  double hue = 2 * Pi<double> * (0.70 - 0.58 * t);
+  double L = 0.42 + 0.50 * t;
+  double chroma = 0.13 + 0.04 * std::abs(t - 0.5);
+  return OklabToSrgb(L, chroma * std::cos(hue), chroma * std::sin(hue));
 }
 
 Rgba ColorOfUniforms(double u1, double u2) {

@@ -12,4 +12,10 @@ Rgba OklabToSrgb(double L, double a, double b);
 /// The colour of a point with uniforms (u1, u2).
 Rgba ColorOfUniforms(double u1, double u2);
 
+/// The colour of a density relative to uniform on a log scale: dark blue at 1/4 and below,
+/// through grey-green at 1 (uniform), to warm yellow at 4 and above; mid-grey for NaN.
+Rgba ColorOfDensity(double relative);
+/// The range ColorOfDensity spans, log2 of the relative density.
+inline constexpr double kDensityLog2Range = 2;
+
 }  // namespace warpreel

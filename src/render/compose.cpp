@@ -67,6 +67,27 @@ std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params,
   return radii;
 }
 
+/// The colour scale of ColorOfDensity, upright, centred on (x, y): density relative to uniform.
+void DrawDensityBar(double x, double y, float px, DrawList& list) {
+  const int steps = 32;
+  const float w = 18 * px, h = 300 * px;
+  const float top = static_cast<float>(y) - h / 2, left = static_cast<float>(x);
+  for (int i = 0; i < steps; ++i) {
+    double t = (i + 0.5) / steps;  // 0 at the bottom
+    double relative = std::exp2((2 * t - 1) * kDensityLog2Range);
+    float y1 = top + h * static_cast<float>(1 - double(i) / steps);
+    float y0 = top + h * static_cast<float>(1 - double(i + 1) / steps);
+    list.items.emplace_back(Rect{{left, y0}, {left + w, y1 + 0.5f}, ColorOfDensity(relative)});
+  }
+  for (auto [label, t] :
+       {std::pair{"4x", 1.0}, {"2x", 0.75}, {"1x", 0.5}, {"1/2", 0.25}, {"1/4", 0.0}})
+    list.items.emplace_back(
+        Text{Vec2f(left + w + 8 * px, top + h * static_cast<float>(1 - t) + 8 * px), label,
+             kSmallText * px, kText, TextAnchor::Left, false});
+  list.items.emplace_back(Text{Vec2f(left + w / 2, top - 16 * px), "density", kSmallText * px,
+                               kText, TextAnchor::Center, false});
+}
+
 }  // namespace
 
 Camera Blend(const Camera& a, const Camera& b, double s) {
@@ -270,6 +291,28 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   // With an integrand, a dot's area is its Monte Carlo weight f/pdf relative to the mean
   std::vector<float> size_a = WeightRadii(a, pa, xa),
                      size_b = state.a == state.b ? size_a : WeightRadii(b, pb, xb);
+  // Coloured by density: each stage's derived density, blended on the log scale during a move
+  std::vector<double> live_da, live_db;
+  auto densities = [&](int k, const Stage& stage, const WarpParams& params,
+                       std::vector<double>& live) -> const std::vector<double>& {
+    if (stage.tracks.empty()) return cache_->densities(p, k);
+    live = RelativeDensities(stage, params, points);
+    return live;
+  };
+  const std::vector<double>* da = nullptr;
+  const std::vector<double>* db = nullptr;
+  if (view.color_density) {
+    da = &densities(state.a, a, pa, live_da);
+    db = state.a == state.b ? da : &densities(state.b, b, pb, live_db);
+    DrawDensityBar(layout.centre.x + layout.width / 2 - 70 * px, layout.centre.y, px, list);
+  }
+  auto color = [&](int i) {
+    if (!da) return colors_[i];
+    double la = std::log2((*da)[i]), lb = std::log2((*db)[i]);
+    if (!std::isfinite(la)) la = lb;
+    if (!std::isfinite(lb)) lb = la;
+    return ColorOfDensity(std::exp2(Lerp(la, lb, state.s)));
+  };
   const Highlight& hl = scene.highlight;
   DotBatch dots, emphasised;
   dots.outline = std::max(0.7f, 0.2f * radius);
@@ -282,7 +325,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
       continue;
     float scale = static_cast<float>(
         Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
-    Dot dot{Vec2f(frame.Project(world[i])), radius * scale, colors_[i]};
+    Dot dot{Vec2f(frame.Project(world[i])), radius * scale, color(i)};
     if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
       dot.radius *= hl.radius_scale;
       emphasised.dots.push_back(dot);

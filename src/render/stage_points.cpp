@@ -1,5 +1,10 @@
 #include "render/stage_points.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "stats/jacobian.h"
+
 #include "warps/triangle.h"
 
 namespace warpreel {
@@ -47,6 +52,51 @@ StageCache::StageCache(const Scene& scene) : scene_(&scene) {
     for (std::size_t k = 0; k < panel.stages.size(); ++k)
       entries_.back().push_back(std::make_unique<Entry>());
   }
+}
+
+std::vector<double> RelativeDensities(const Stage& stage, const WarpParams& params,
+                                      const PointSet& points) {
+  std::vector<double> out(static_cast<std::size_t>(points.size()));
+  for (int i = 0; i < points.size(); ++i)
+    out[i] = DensityFromMap(*stage.warp, params, {points.point(i), 4}).density;
+  double uniform = 0;
+  switch (stage.warp->domain()) {
+    case Domain::Square:
+    case Domain::Cube:
+      uniform = 1;
+      break;
+    case Domain::Disk:
+      uniform = 1 / Pi<double>;
+      break;
+    case Domain::Hemisphere:
+      uniform = 1 / (2 * Pi<double>);
+      break;
+    case Domain::Sphere:
+      uniform = 1 / (4 * Pi<double>);
+      break;
+    case Domain::Triangle:
+      uniform = 1 / TriangleGeometry(params).Area();
+      break;
+    default: {
+      std::vector<double> finite;
+      for (double d : out)
+        if (std::isfinite(d)) finite.push_back(d);
+      if (finite.empty()) return out;
+      std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+      uniform = finite[finite.size() / 2];
+    }
+  }
+  for (double& d : out) d /= uniform;
+  return out;
+}
+
+const std::vector<double>& StageCache::densities(int p, int k) const {
+  Entry& e = *entries_[p][k];
+  std::call_once(e.density_once, [&] {
+    const Stage& stage = scene_->panels[p].stages[k];
+    e.densities = RelativeDensities(stage, stage.params, points_);
+  });
+  return e.densities;
 }
 
 const std::vector<Vec3>& StageCache::samples(int p, int k) const {

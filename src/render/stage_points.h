@@ -13,6 +13,13 @@ namespace warpreel {
 /// The samples of one stage with the given parameters, in the warp's domain.
 std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points);
 
+/// The density the stage's map derives at every point (stats/jacobian.h), as a multiple of the
+/// uniform density of its domain (1/area of the disk, the triangle, 1/(2 pi) on the hemisphere;
+/// the median density on unbounded domains): 1 is uniform, 2 twice as crowded. NaN where the map
+/// has no square Jacobian or a point's stencil straddles a branch.
+std::vector<double> RelativeDensities(const Stage& stage, const WarpParams& params,
+                                      const PointSet& points);
+
 /// Domain coordinates to world coordinates for drawing, for one stage with one set of parameters
 /// (worked out once for many points: a triangle's box, the domain). Triangles are centred and
 /// scaled by their vertices; unbounded domains are shrunk so about 2.5 standard units fit the
@@ -59,11 +66,14 @@ class StageCache {
   const PointSet& points() const { return points_; }
   /// The samples (domain coordinates) of panel p, stage k with its fixed parameters.
   const std::vector<Vec3>& samples(int p, int k) const;
+  /// RelativeDensities of panel p, stage k with its fixed parameters.
+  const std::vector<double>& densities(int p, int k) const;
 
  private:
   struct Entry {
-    std::once_flag once;
+    std::once_flag once, density_once;
     std::vector<Vec3> samples;
+    std::vector<double> densities;
   };
   const Scene* scene_;
   PointSet points_;

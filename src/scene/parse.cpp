@@ -18,8 +18,9 @@ constexpr std::string_view kStageKeys[] = {"warp",      "label",     "hold", "tr
                                            "precision", "integrand", "move"};
 constexpr std::string_view kMoves[] = {"straight", "roll_press"};
 constexpr std::string_view kPanelKeys[] = {"title", "stage", "view"};
-constexpr std::string_view kViewKeys[] = {"elevation",  "azimuth",         "orbit",      "scale",
-                                          "grid_lines", "grid_resolution", "dot_radius", "axes"};
+constexpr std::string_view kViewKeys[] = {"elevation",  "azimuth",    "orbit",
+                                          "scale",      "grid_lines", "grid_resolution",
+                                          "dot_radius", "axes",       "color"};
 constexpr std::string_view kHighlightKeys[] = {"ids", "row", "column", "radius_scale",
                                                "dim_others"};
 constexpr std::string_view kTrackKeys[] = {"keys", "ease"};
@@ -91,9 +92,12 @@ Stage StageAt(const toml::node& node, const WarpLookup& warps) {
     RejectUnknownKey(k, v, allowed, fmt::format("a {} stage", name));
     std::string_view key = k.str();
     if (key == "warp") continue;
-    if (key == "label") stage.label = TextAt(v, key, kMaxTextBytes);
-    else if (key == "hold") stage.hold = SecondsAt(v, key);
-    else if (key == "transition") stage.transition = SecondsAt(v, key);
+    if (key == "label")
+      stage.label = TextAt(v, key, kMaxTextBytes);
+    else if (key == "hold")
+      stage.hold = SecondsAt(v, key);
+    else if (key == "transition")
+      stage.transition = SecondsAt(v, key);
     else if (key == "move") {
       const std::string& m = StringAt(v, key);
       auto it = std::find(std::begin(kMoves), std::end(kMoves), m);
@@ -268,6 +272,15 @@ void ReadView(const toml::table& t, View& view) {
       view.dot_radius = in_range(0, 50);
     else if (key == "axes")
       view.show_axes = BoolAt(v, key);
+    else if (key == "color") {
+      const std::string& c = StringAt(v, key);
+      if (c != "u" && c != "density")
+        FailAt(v.source(),
+               "color is \"u\" (each point keeps the colour of its uniforms) or "
+               "\"density\" (the density the map derives at it), not \"{}\"",
+               c);
+      view.color_density = c == "density";
+    }
   }
 }
 
@@ -313,7 +326,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
   if (const toml::node* title = root.get("title"))
     scene.title = TextAt(*title, "title", kMaxTextBytes);
-  if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
+  if (const toml::node* points = root.get("points"))
+    ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   if (const toml::node* own = root.get("warp")) scene.warps = OwnWarpsAt(*own);
   const WarpLookup warps{scene.warps};

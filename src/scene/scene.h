@@ -55,6 +55,9 @@ struct View {
   int grid_resolution = 8;         ///< lines per axis
   double dot_radius = 0;           ///< px at 1080p; 0 picks from the point count
   bool show_axes = true;
+  /// Colour each point by the density the stage's map derives at it (log scale, with a colour
+  /// bar) instead of by its u.
+  bool color_density = false;
 };
 
 /// A panel of Monte Carlo estimates: a histogram of M estimates that builds up over the

@@ -6,9 +6,6 @@
 namespace warpreel {
 namespace {
 
-bool IsSurface(Domain d) {
-  return d == Domain::Hemisphere || d == Domain::Sphere || d == Domain::Triangle;
-}
 bool IsVolume(Domain d) {
   return d == Domain::Cube || d == Domain::Space;
 }
@@ -23,12 +20,6 @@ bool HasSquareJacobian(const Warp& warp) {
   return warp.dimension() == (IsVolume(warp.domain()) ? 3 : 2);
 }
 
-double JacobianMeasure(Domain domain, const std::array<Vec3, 3>& c) {
-  if (IsSurface(domain)) return glm::length(glm::cross(c[0], c[1]));
-  if (IsVolume(domain)) return std::abs(glm::determinant(glm::dmat3(c[0], c[1], c[2])));
-  return std::abs(c[0].x * c[1].y - c[0].y * c[1].x);
-}
-
 MapDensity DensityFromMap(const Warp& warp, const WarpParams& params, std::span<const double> u) {
   MapDensity out;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -39,7 +30,7 @@ MapDensity DensityFromMap(const Warp& warp, const WarpParams& params, std::span<
   const int d = warp.dimension();
   if (auto columns = warp.derivatives(u, params)) {
     out.exact = true;
-    out.density = 1 / JacobianMeasure(warp.domain(), *columns);
+    out.density = 1 / JacobianDeterminant(warp.domain(), *columns);
     return out;
   }
   std::array<double, 4> at{};
@@ -80,8 +71,8 @@ MapDensity DensityFromMap(const Warp& warp, const WarpParams& params, std::span<
     double ratio = glm::length(coarse_curve) / glm::length(curve);
     if (!(ratio >= 3 && ratio <= 5.5)) out.straddles = true;
   }
-  const double fine_measure = JacobianMeasure(warp.domain(), fine);
-  const double coarse_measure = JacobianMeasure(warp.domain(), coarse);
+  const double fine_measure = JacobianDeterminant(warp.domain(), fine);
+  const double coarse_measure = JacobianDeterminant(warp.domain(), coarse);
   out.density = 1 / fine_measure;
   // Both are second order: the error of the fine one is about a third of their difference
   out.error = std::abs(1 / fine_measure - 1 / coarse_measure) / 3;

@@ -24,7 +24,4 @@ bool HasSquareJacobian(const Warp& warp);
 /// The density of the map at u (u holds at least warp.dimension() values in [0, 1)).
 MapDensity DensityFromMap(const Warp& warp, const WarpParams& params, std::span<const double> u);
 
-/// |J| from the Jacobian's columns (the inverse of the density), in the domain's measure.
-double JacobianMeasure(Domain domain, const std::array<Vec3, 3>& columns);
-
 }  // namespace warpreel
