@@ -108,6 +108,10 @@ Table TargetTable(const Context& context);
 /// nullopt (with the reason on stderr) when the scene file or the tools are missing.
 std::optional<Table> ReferenceTable(const Context& context);
 
+/// Section 7: a scene's own warps (tests/bench/formulas.toml) beside the built-ins they copy;
+/// nullopt when the file is not found.
+std::optional<Table> FormulaTable(const Context& context);
+
 /// Every section in turn, each printed as it is done, under a header naming the machine, its
 /// load average and the build; the tables, for --csv.
 std::vector<Table> RunAll(const Context& context);

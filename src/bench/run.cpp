@@ -73,6 +73,11 @@ std::vector<Table> RunAll(const Context& context) {
     PrintTable(*reference);
     tables.push_back(std::move(*reference));
   }
+  fmt::print(stderr, "bench: a scene's own warps...\n");
+  if (std::optional<Table> formulas = FormulaTable(context)) {
+    PrintTable(*formulas);
+    tables.push_back(std::move(*formulas));
+  }
   fmt::print("load average after the run: {}; total {:.1f} s\n", LoadAverage(),
              SecondsSince(start));
   return tables;
