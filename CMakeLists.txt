@@ -59,7 +59,7 @@ if(NOT WARPREEL_SANITIZE)
 endif()
 
 file(GLOB_RECURSE WARPREEL_ENGINE_SOURCES CONFIGURE_DEPENDS
-  src/math/*.cpp src/warps/*.cpp src/stats/*.cpp src/scene/*.cpp src/anim/*.cpp
+  src/math/*.cpp src/tex/*.cpp src/warps/*.cpp src/stats/*.cpp src/scene/*.cpp src/anim/*.cpp
   src/render/*.cpp)
 add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN_CPP}
   src/encode/loader.cpp src/encode/names.cpp)

@@ -47,6 +47,17 @@ void AddSceneOptions(CLI::App& cmd, SceneOptions& options, bool scene_required) 
   cmd.add_option("--seed", options.seed, "seed of the point set (same as --set points.seed=N)")
       ->check(CLI::Range(0L, std::numeric_limits<long>::max()));
   cmd.add_flag("--allow-huge", options.allow_huge, "go ahead even when the estimate says it needs gigabytes or hours");
+  cmd.add_option("--math", options.math,
+                 "tex: typeset the $...$ of labels with latex and dvisvgm (cached); plain: draw "
+                 "their TeX source as text")
+      ->check(CLI::IsMember({"tex", "plain"}))
+      ->capture_default_str();
+}
+
+std::shared_ptr<const LabelBook> TypesetSceneLabels(const Scene& scene,
+                                                    const SceneOptions& options) {
+  return std::make_shared<const LabelBook>(
+      TypesetLabels(scene, options.math == "plain" ? MathMode::Plain : MathMode::Tex));
 }
 
 void AddFrameOptions(CLI::App& cmd, FrameOptions& options, const std::string& default_quality) {

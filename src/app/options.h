@@ -1,11 +1,13 @@
 #pragma once
 // Options shared by the subcommands that draw a scene: the scene, --set, --count, --seed, and the
 // quality presets (as Manim's) with --size/--fps overrides.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "render/labels.h"
 #include "scene/scene.h"
 
 namespace warpreel {
@@ -16,6 +18,7 @@ struct SceneOptions {
   long count = 0;  ///< 0: the scene's own
   long seed = -1;  ///< -1: the scene's own
   bool allow_huge = false;  ///< --allow-huge: lift the limits on points, memory and render time
+  std::string math = "tex";  ///< --math: "tex" typesets $...$, "plain" draws the TeX source
 };
 
 struct FrameOptions {
@@ -29,6 +32,11 @@ void AddFrameOptions(CLI::App& cmd, FrameOptions& options, const std::string& de
 
 /// Loads the scene with --count/--seed turned into --set overrides.
 Scene LoadSceneFromOptions(const SceneOptions& options);
+
+/// The scene's labels with math typeset as --math says, before anything is written: a machine
+/// without TeX, or math TeX rejects, is a UserError here.
+std::shared_ptr<const LabelBook> TypesetSceneLabels(const Scene& scene,
+                                                    const SceneOptions& options);
 
 struct FrameSize {
   int width, height, fps;

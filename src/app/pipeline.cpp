@@ -75,6 +75,7 @@ void YieldToEncoder() {
 RenderStats RunRender(const RenderJob& job) {
   auto start = std::chrono::steady_clock::now();
   StageCache cache(*job.scene);
+  cache.set_labels(job.labels);
   Composer composer(cache, job.width, job.height);
   // Opening x264 takes 15-35 ms, and a worker's first frame (fonts, dot sprites) as long: the
   // encoder opens on a thread of its own while the workers draw, and they take their converters

@@ -88,6 +88,8 @@ void PrepareFolder(const std::string& dir, const char* flag) {
 int Run(const RenderOptions& o) {
   Scene scene = LoadSceneFromOptions(o.scene);
   FrameSize size = ResolveFrameSize(o.frame);
+  // Once per scene, before any output exists: frames only place what is laid out here
+  std::shared_ptr<const LabelBook> labels = TypesetSceneLabels(scene, o.scene);
   int total = TotalFrames(scene, size.fps);
 
   bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
@@ -140,6 +142,7 @@ int Run(const RenderOptions& o) {
 
   RenderJob job;
   job.scene = &scene;
+  job.labels = labels;
   job.width = size.width, job.height = size.height, job.fps = size.fps;
   job.first = first, job.last = last;
   job.threads = threads;

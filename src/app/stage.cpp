@@ -124,10 +124,12 @@ DrawList StillWithHistogram(const Scene& single, const StageCache& cache, int k,
 
 // Draws stage k of the scene's only panel into still, and its points into csv when given;
 // returns the picture's width.
-int Draw(const Scene& single, int k, const FrameSize& size, const std::string& ext,
-         TempOutput& still, TempOutput* csv, std::optional<ChiSquareResult>* verdict) {
+int Draw(const Scene& single, std::shared_ptr<const LabelBook> labels, int k, const FrameSize& size,
+         const std::string& ext, TempOutput& still, TempOutput* csv,
+         std::optional<ChiSquareResult>* verdict) {
   const Stage& stage = single.panels[0].stages[k];
   StageCache cache(single);
+  cache.set_labels(std::move(labels));
   DrawList list = StillWithHistogram(single, cache, k, size, verdict);
   if (ext == ".svg") {
     still.Write(ToSvg(list));
@@ -171,6 +173,7 @@ int Run(const StageOptions& o) {
   if (ext != ".png" && ext != ".svg")
     throw UserError(fmt::format("-o {}: a still is .png or .svg", output));
   CheckMemory(single, size, 1, false, o.scene.allow_huge);
+  std::shared_ptr<const LabelBook> labels = TypesetSceneLabels(single, o.scene);
 
   // Both outputs are checked before drawing and appear together, or neither does
   InstallInterruptHandlers();
@@ -181,8 +184,8 @@ int Run(const StageOptions& o) {
   std::optional<ChiSquareResult> verdict;
   int width = 0;
   try {
-    width =
-        Draw(single, k, size, ext, still, csv ? &*csv : nullptr, o.histogram ? &verdict : nullptr);
+    width = Draw(single, labels, k, size, ext, still, csv ? &*csv : nullptr,
+                 o.histogram ? &verdict : nullptr);
   } catch (const std::bad_alloc&) {
     throw UserError(fmt::format("out of memory (the estimate was {:.1f} GB)",
                                 EstimateMemory(single, size, 1, false) / 1e9));

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "render/colormap.h"
+#include "render/labels.h"
 #include "render/outlines.h"
 
 namespace warpreel {
@@ -354,6 +355,7 @@ DrawList Composer::draw(const std::vector<PanelTime>& times) const {
     list.items.emplace_back(Text{Vec2f(width_ / 2.0f, 0.065f * height_), scene.title, 36 * px,
                                  kText, TextAnchor::Center, true});
   }
+  if (const LabelBook* labels = cache_->labels()) labels->attach(list);
   return list;
 }
 
@@ -368,6 +370,7 @@ DrawList Composer::still(int panel, int stage) const {
   list.height = height_;
   TimelineState state{stage, stage, 0, end - timeline.start(stage)};
   DrawPanel(panel, PanelTimeOf(panel, state, end), list);
+  if (const LabelBook* labels = cache_->labels()) labels->attach(list);
   return list;
 }
 

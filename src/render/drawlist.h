@@ -3,11 +3,13 @@
 // The Cairo raster and the SVG writer both consume it, so a video frame and its SVG agree.
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "math/vecmath.h"
+#include "tex/path.h"
 
 namespace warpreel {
 
@@ -62,6 +64,23 @@ struct Rect {
 
 enum class TextAnchor { Left, Center, Right };
 
+/// A label with TeX math, laid out once per scene: runs of the text font and formulas' outlines,
+/// each placed in ems of the label's size from the start of its baseline.
+struct TypesetLabel {
+  struct Run {
+    double x = 0;                           ///< ems from the label's start
+    std::string utf8;                       ///< text drawn in kFontFamily, or
+    const tex::Formula* formula = nullptr;  ///< outlines filled, scaled by kMathScale
+  };
+  std::vector<Run> runs;
+  std::vector<tex::Formula> formulas;  ///< what the runs point to
+  double advance = 0;                  ///< ems, the width centring and right-anchoring use
+};
+
+/// TeX's 10 pt ems are drawn this many text ems wide: Computer Modern's x-height is 0.43 em,
+/// DejaVu Sans's 0.55, and formulas beside text read best a little below that ratio.
+inline constexpr double kMathScale = 1.18;
+
 /// A line of UTF-8 text; p is the anchor point on the baseline.
 struct Text {
   Vec2f p;
@@ -70,8 +89,18 @@ struct Text {
   Rgba color{1, 1, 1, 1};
   TextAnchor anchor = TextAnchor::Left;
   bool bold = false;
+  /// Set for a label with math (or a `\$`): drawn from its runs, utf8 then holding the source.
+  std::shared_ptr<const TypesetLabel> typeset = nullptr;
   friend bool operator==(const Text&, const Text&) = default;
 };
+
+/// Where a typeset label's runs start: its anchor less its share of the advance.
+inline double TypesetStart(const Text& text) {
+  const double share = text.anchor == TextAnchor::Left     ? 0
+                       : text.anchor == TextAnchor::Center ? 0.5
+                                                           : 1;
+  return text.p.x - share * text.typeset->advance * text.size;
+}
 
 using DrawItem = std::variant<DotBatch, Polyline, Rect, Text>;
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fontconfig/fontconfig.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -100,10 +101,7 @@ cairo_font_face_t* TextPainter::face(bool bold) {
   return f;
 }
 
-std::optional<TextPainter::Ink> TextPainter::draw(cairo_t* cr, const Text& text) {
-  if (text.utf8.empty() || !(text.size > 0) || !std::isfinite(text.size) ||
-      !std::isfinite(text.p.x) || !std::isfinite(text.p.y))
-    return std::nullopt;
+void TextPainter::select(cairo_t* cr, double size, bool bold) {
   if (!options_) {
     // Explicit, so neither the surface's nor the machine's defaults reach the pixels.
     options_ = cairo_font_options_create();
@@ -112,10 +110,25 @@ std::optional<TextPainter::Ink> TextPainter::draw(cairo_t* cr, const Text& text)
     cairo_font_options_set_hint_metrics(options_, CAIRO_HINT_METRICS_OFF);
     cairo_font_options_set_subpixel_order(options_, CAIRO_SUBPIXEL_ORDER_DEFAULT);
   }
-  const std::string utf8 = ValidUtf8(text.utf8);
-  cairo_set_font_face(cr, face(text.bold));
-  cairo_set_font_size(cr, text.size);
+  cairo_set_font_face(cr, face(bold));
+  cairo_set_font_size(cr, size);
   cairo_set_font_options(cr, options_);
+}
+
+double TextPainter::advance(cairo_t* cr, const std::string& utf8, double size, bool bold) {
+  select(cr, size, bold);
+  cairo_text_extents_t extents;
+  cairo_text_extents(cr, utf8.c_str(), &extents);
+  return extents.x_advance;
+}
+
+std::optional<TextPainter::Ink> TextPainter::draw(cairo_t* cr, const Text& text) {
+  if (text.utf8.empty() || !(text.size > 0) || !std::isfinite(text.size) ||
+      !std::isfinite(text.p.x) || !std::isfinite(text.p.y))
+    return std::nullopt;
+  if (text.typeset) return draw_typeset(cr, text);
+  const std::string utf8 = ValidUtf8(text.utf8);
+  select(cr, text.size, text.bold);
   cairo_text_extents_t extents;
   cairo_text_extents(cr, utf8.c_str(), &extents);
   double x = text.p.x;
@@ -127,6 +140,72 @@ std::optional<TextPainter::Ink> TextPainter::draw(cairo_t* cr, const Text& text)
   cairo_show_text(cr, utf8.c_str());
   const double left = x + extents.x_bearing, top = text.p.y + extents.y_bearing;
   return Ink{left, top, left + extents.width, top + extents.height};
+}
+
+std::optional<TextPainter::Ink> TextPainter::draw_typeset(cairo_t* cr, const Text& text) {
+  const TypesetLabel& label = *text.typeset;
+  const double x0 = TypesetStart(text);
+  std::optional<Ink> ink;
+  const auto grow = [&](const Ink& i) {
+    ink = ink ? Ink{std::min(ink->x0, i.x0), std::min(ink->y0, i.y0), std::max(ink->x1, i.x1),
+                    std::max(ink->y1, i.y1)}
+              : i;
+  };
+  for (const TypesetLabel::Run& run : label.runs) {
+    const double x = x0 + run.x * text.size;
+    if (!run.formula) {
+      Text part{Vec2f(static_cast<float>(x), text.p.y),
+                run.utf8,
+                text.size,
+                text.color,
+                TextAnchor::Left,
+                text.bold,
+                nullptr};
+      if (const auto i = draw(cr, part)) grow(*i);
+      continue;
+    }
+    // Each outline filled on its own, as the SVG's <path>s are
+    const double scale = kMathScale * text.size;
+    SetSourceColor(cr, text.color);
+    for (const tex::Path& path : run.formula->outlines) {
+      cairo_new_path(cr);
+      std::size_t k = 0;
+      Ink box{1e30, 1e30, -1e30, -1e30};
+      const auto at = [&](std::size_t i) {
+        const double px = x + scale * path.points[i].x, py = text.p.y + scale * path.points[i].y;
+        box = {std::min(box.x0, px), std::min(box.y0, py), std::max(box.x1, px),
+               std::max(box.y1, py)};
+        return std::pair(px, py);
+      };
+      for (tex::Path::Verb verb : path.verbs) {
+        switch (verb) {
+          case tex::Path::Verb::Move: {
+            auto [px, py] = at(k++);
+            cairo_move_to(cr, px, py);
+            break;
+          }
+          case tex::Path::Verb::Line: {
+            auto [px, py] = at(k++);
+            cairo_line_to(cr, px, py);
+            break;
+          }
+          case tex::Path::Verb::Cubic: {
+            const auto c1 = at(k), c2 = at(k + 1), end = at(k + 2);
+            cairo_curve_to(cr, c1.first, c1.second, c2.first, c2.second, end.first, end.second);
+            k += 3;
+            break;
+          }
+          case tex::Path::Verb::Close:
+            cairo_close_path(cr);
+            break;
+        }
+      }
+      cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+      cairo_fill(cr);
+      if (k > 0) grow(box);
+    }
+  }
+  return ink;
 }
 
 }  // namespace warpreel

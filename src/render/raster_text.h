@@ -4,6 +4,7 @@
 #include <cairo.h>
 
 #include <optional>
+#include <string>
 
 #include "render/drawlist.h"
 
@@ -31,9 +32,13 @@ class TextPainter {
   /// nothing is drawn). Throws UserError if fontconfig cannot find kFontFamily (another font
   /// would change every label's pixels).
   std::optional<Ink> draw(cairo_t* cr, const Text& text);
+  /// The advance of utf8 (valid UTF-8) at size px, as draw places it.
+  double advance(cairo_t* cr, const std::string& utf8, double size, bool bold);
 
  private:
   cairo_font_face_t* face(bool bold);
+  void select(cairo_t* cr, double size, bool bold);
+  std::optional<Ink> draw_typeset(cairo_t* cr, const Text& text);
   cairo_font_face_t* faces_[2] = {nullptr, nullptr};
   cairo_font_options_t* options_ = nullptr;
 };

@@ -10,6 +10,8 @@
 
 namespace warpreel {
 
+class LabelBook;
+
 /// The samples of one stage with the given parameters, in the warp's domain.
 std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points);
 
@@ -59,6 +61,10 @@ class StageCache {
   const PointSet& points() const { return points_; }
   /// The samples (domain coordinates) of panel p, stage k with its fixed parameters.
   const std::vector<Vec3>& samples(int p, int k) const;
+  /// The scene's labels with math, typeset before the first frame (see render/labels.h); the
+  /// composer draws labels as written without them (--math plain, or a scene without math).
+  void set_labels(std::shared_ptr<const LabelBook> labels) { labels_ = std::move(labels); }
+  const LabelBook* labels() const { return labels_.get(); }
 
  private:
   struct Entry {
@@ -68,6 +74,7 @@ class StageCache {
   const Scene* scene_;
   PointSet points_;
   std::vector<std::vector<std::unique_ptr<Entry>>> entries_;
+  std::shared_ptr<const LabelBook> labels_;
 };
 
 }  // namespace warpreel

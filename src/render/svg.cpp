@@ -162,6 +162,7 @@ struct Writer {
   void operator()(const Text& text) {
     if (text.utf8.empty() || !(text.size > 0) || !std::isfinite(text.size) || !Finite(text.p))
       return;
+    if (text.typeset) return typeset(text);
     out += "<text";
     AppendAttribute(out, "x", text.p.x);
     AppendAttribute(out, "y", text.p.y);
@@ -174,6 +175,60 @@ struct Writer {
     out += " xml:space=\"preserve\">";
     AppendXmlEscaped(out, ValidUtf8(text.utf8));
     out += "</text>\n";
+  }
+
+  /// A label with math: its text runs as <text> at the raster's places, its formulas as one
+  /// <path> per outline (filled on its own, as the raster fills it), all in one painted group.
+  void typeset(const Text& text) {
+    out += "<g";
+    AppendPaint(out, "fill", text.color);
+    if (text.bold) out += " font-weight=\"bold\"";
+    out += ">\n";
+    const double x0 = TypesetStart(text), scale = kMathScale * text.size;
+    for (const TypesetLabel::Run& run : text.typeset->runs) {
+      const double x = x0 + run.x * text.size;
+      if (!run.formula) {
+        out += "<text";
+        AppendAttribute(out, "x", x);
+        AppendAttribute(out, "y", text.p.y);
+        AppendAttribute(out, "font-size", text.size);
+        out += " xml:space=\"preserve\">";
+        AppendXmlEscaped(out, run.utf8);
+        out += "</text>\n";
+        continue;
+      }
+      for (const tex::Path& path : run.formula->outlines) {
+        out += "<path d=\"";
+        std::size_t k = 0;
+        const auto point = [&] {
+          AppendNumber(out, x + scale * path.points[k].x);
+          out += ' ';
+          AppendNumber(out, text.p.y + scale * path.points[k].y);
+          ++k;
+        };
+        for (tex::Path::Verb verb : path.verbs) {
+          switch (verb) {
+            case tex::Path::Verb::Move:
+              out += 'M';
+              point();
+              break;
+            case tex::Path::Verb::Line:
+              out += 'L';
+              point();
+              break;
+            case tex::Path::Verb::Cubic:
+              out += 'C';
+              point(), out += ' ', point(), out += ' ', point();
+              break;
+            case tex::Path::Verb::Close:
+              out += 'Z';
+              break;
+          }
+        }
+        out += "\"/>\n";
+      }
+    }
+    out += "</g>\n";
   }
 };
 

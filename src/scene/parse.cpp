@@ -88,7 +88,8 @@ Stage StageAt(const toml::node& node) {
     RejectUnknownKey(k, v, allowed, fmt::format("a {} stage", name));
     std::string_view key = k.str();
     if (key == "warp") continue;
-    if (key == "label") stage.label = StringAt(v, key);
+    if (key == "label")
+      stage.label = StringAt(v, key), stage.label_where = Where(v.source());
     else if (key == "hold") stage.hold = SecondsAt(v, key);
     else if (key == "transition") stage.transition = SecondsAt(v, key);
     else if (key == "precision") {
@@ -268,7 +269,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   scene.name = name;
   scene.source = source;
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
-  if (const toml::node* title = root.get("title")) scene.title = StringAt(*title, "title");
+  if (const toml::node* title = root.get("title"))
+    scene.title = StringAt(*title, "title"), scene.title_where = Where(title->source());
   if (const toml::node* points = root.get("points")) ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
   const toml::node* stages = root.get("stage");
@@ -277,7 +279,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   if (!stages && !panels)
     FailAt(root.source(), "the scene has no [[stage]]; add one with warp = \"square\", for example");
   if (stages) {
-    scene.panels.push_back({scene.title, StagesAt(*stages, stages->source()), std::nullopt, std::nullopt});
+    scene.panels.push_back({scene.title, scene.title_where, StagesAt(*stages, stages->source()),
+                            std::nullopt, std::nullopt});
   } else {
     for (const toml::node& p : ArrayAt(*panels, "panel")) {
       const toml::table& t = TableAt(p, "a panel");
@@ -287,7 +290,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       }
       for (auto&& [k, v] : t) RejectUnknownKey(k, v, kPanelKeys, "a [[panel]]");
       Panel panel;
-      if (const toml::node* title = t.get("title")) panel.title = StringAt(*title, "title");
+      if (const toml::node* title = t.get("title"))
+        panel.title = StringAt(*title, "title"), panel.title_where = Where(title->source());
       const toml::node* s = t.get("stage");
       if (!s) FailAt(t.source(), "this panel has no [[panel.stage]]");
       panel.stages = StagesAt(*s, t.source());

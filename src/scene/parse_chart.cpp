@@ -50,9 +50,9 @@ Panel ChartPanelAt(const toml::table& t) {
       return static_cast<int>(n);
     };
     if (key == "title")
-      panel.title = StringAt(v, key);
+      panel.title = StringAt(v, key), panel.title_where = Where(v.source());
     else if (key == "label")
-      chart.label = StringAt(v, key);
+      chart.label = StringAt(v, key), chart.label_where = Where(v.source());
     else if (key == "quantity") {
       const std::string& q = StringAt(v, key);
       auto it = std::find(std::begin(kQuantities), std::end(kQuantities), q);

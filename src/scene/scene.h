@@ -32,6 +32,7 @@ struct ParamTrack {
 struct Stage {
   const Warp* warp = nullptr;
   std::string label;        ///< drawn with the stage; defaults to the warp's name
+  std::string label_where;  ///< "file:line:col" of label, for errors about its math
   double hold = 1.0;        ///< seconds shown still
   double transition = 1.5;  ///< seconds of the move into this stage (ignored for the first)
   WarpParams params;
@@ -60,11 +61,13 @@ struct ChartPanel {
   double step = 4.0;               ///< seconds per step
   std::optional<std::array<double, 2>> range;  ///< the x range; shared across panels when unset
   std::string label;
+  std::string label_where;  ///< "file:line:col" of label, for errors about its math
 };
 
 /// One chain of stages drawn in its own part of the frame.
 struct Panel {
   std::string title;
+  std::string title_where;  ///< "file:line:col" of title, for errors about its math
   std::vector<Stage> stages;
   std::optional<View> view;  ///< this panel's camera, where it differs from the scene's
   std::optional<ChartPanel> chart;  ///< set for chart panels, which have no stages
@@ -81,6 +84,7 @@ struct Highlight {
 struct Scene {
   std::string name;   ///< file stem or built-in name: default output is <name>.mp4
   std::string title;
+  std::string title_where;  ///< "file:line:col" of title, for errors about its math
   std::string source; ///< path or "built-in <name>"
   Pattern pattern = Pattern::Jittered;
   int count = 1024;
