@@ -160,6 +160,19 @@ std::vector<Hostile> HostileScenes() {
            }() +
            "]\n",
        Render(), "1001 stages are more than the 1000", 1},
+      // TeX math in labels (tests/test_tex.cpp has the loop and the writes outside TeX's folder)
+      {"a TeX error", kStage + "label = '$\\cos\\thetaa$'\n", Render(),
+       "scene.toml:4:9: in label: Undefined control sequence at \"\\thetaa\" in $\\cos\\thetaa$",
+       1},
+      {"a formula reading /etc/passwd", kStage + "label = '$\\input{/etc/passwd}$'\n", Render(),
+       "scene.toml:4:9: in label: LaTeX Error: File `/etc/passwd.tex' not found", 1},
+      {"a formula never closed", kStage + "label = 'costs $5'\n", Render(),
+       "scene.toml:4:9: in label: the $ at character 7 opens a formula that is never closed", 1},
+      {"a formula of 4097 bytes", kStage + "label = '$" + std::string(4097, 'x') + "$'\n", Render(),
+       "scene.toml:4:9: in label: a formula of 4097 bytes is longer than the 4096 bytes allowed",
+       1},
+      {"a formula asking for the shell", kStage + "label = '$x\\immediate\\write18{echo}$'\n",
+       Render(), "", 0},
   };
 }
 
