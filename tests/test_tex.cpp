@@ -6,7 +6,9 @@
 
 #include "cli.h"
 #include "math/error.h"
+#include "render/compose.h"
 #include "render/labels.h"
+#include "render/raster.h"
 #include "render/svg.h"
 #include "scene/load.h"
 #include "tex/cache.h"
@@ -266,4 +268,32 @@ label = 'uniform: $u \in [0,1)^2$'
                "' stage n.toml --stage 2 -q draft --math plain -o n.svg 2>&1");
   CHECK(plain.status == 0);
   CHECK(ReadFile(dir.path / "n.svg").find(R"($r = \sqrt{u_1}$)") != std::string::npos);
+}
+
+TEST_CASE(
+    "typeset labels draw the same pixels on a fresh rasterizer and on one that drew them before",
+    "[tex]") {
+  REQUIRE(HaveTex());
+  TempDir dir("tex-raster");
+  const Scene scene = ParseScene(R"(title = 'a $\int_0^1 f(x)\,dx$ title'
+[[stage]]
+warp = "square"
+label = 'fading: $\frac{\cos\theta}{\pi}$'
+[[stage]]
+warp = "uniform_disk_concentric"
+label = '$r = \sqrt{u_1}$ and text'
+)",
+                                 "m.toml", "m");
+  StageCache typeset(scene), plain(scene);
+  typeset.set_labels(
+      std::make_shared<const LabelBook>(TypesetLabels(scene, MathMode::Tex, InFolder(dir.path))));
+  // Mid-move: both labels drawn, fading, at the positions of every frame
+  const DrawList list = Composer(typeset, 640, 360).frame(1.6);
+  Rasterizer used, fresh;
+  used.draw(list);
+  used.draw(Composer(typeset, 640, 360).frame(0.2));
+  const std::vector<std::uint8_t> again = used.draw(list).pixels;
+  CHECK(again == fresh.draw(list).pixels);
+  Rasterizer text;
+  CHECK(text.draw(Composer(plain, 640, 360).frame(1.6)).pixels != again);
 }

@@ -164,46 +164,9 @@ std::optional<TextPainter::Ink> TextPainter::draw_typeset(cairo_t* cr, const Tex
       if (const auto i = draw(cr, part)) grow(*i);
       continue;
     }
-    // Each outline filled on its own, as the SVG's <path>s are
-    const double scale = kMathScale * text.size;
-    SetSourceColor(cr, text.color);
-    for (const tex::Path& path : run.formula->outlines) {
-      cairo_new_path(cr);
-      std::size_t k = 0;
-      Ink box{1e30, 1e30, -1e30, -1e30};
-      const auto at = [&](std::size_t i) {
-        const double px = x + scale * path.points[i].x, py = text.p.y + scale * path.points[i].y;
-        box = {std::min(box.x0, px), std::min(box.y0, py), std::max(box.x1, px),
-               std::max(box.y1, py)};
-        return std::pair(px, py);
-      };
-      for (tex::Path::Verb verb : path.verbs) {
-        switch (verb) {
-          case tex::Path::Verb::Move: {
-            auto [px, py] = at(k++);
-            cairo_move_to(cr, px, py);
-            break;
-          }
-          case tex::Path::Verb::Line: {
-            auto [px, py] = at(k++);
-            cairo_line_to(cr, px, py);
-            break;
-          }
-          case tex::Path::Verb::Cubic: {
-            const auto c1 = at(k), c2 = at(k + 1), end = at(k + 2);
-            cairo_curve_to(cr, c1.first, c1.second, c2.first, c2.second, end.first, end.second);
-            k += 3;
-            break;
-          }
-          case tex::Path::Verb::Close:
-            cairo_close_path(cr);
-            break;
-        }
-      }
-      cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
-      cairo_fill(cr);
-      if (k > 0) grow(box);
-    }
+    if (const auto box = formulas_.draw(cr, text.typeset, *run.formula, x, text.p.y,
+                                        kMathScale * text.size, text.color))
+      grow({box->x0, box->y0, box->x1, box->y1});
   }
   return ink;
 }

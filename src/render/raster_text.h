@@ -7,6 +7,7 @@
 #include <string>
 
 #include "render/drawlist.h"
+#include "render/formula_masks.h"
 
 namespace warpreel {
 
@@ -17,7 +18,7 @@ void SetSourceColor(cairo_t* cr, const Rgba& c);
 /// least two), with butt caps and mitred joins at SVG's miter limit 4.
 void TracePolyline(cairo_t* cr, const Polyline& line);
 
-/// Draws Text items; resolves the regular and bold faces on first use.
+/// Draws Text items, typeset ones too; resolves the regular and bold faces on first use.
 class TextPainter {
  public:
   TextPainter() = default;
@@ -41,6 +42,7 @@ class TextPainter {
   std::optional<Ink> draw_typeset(cairo_t* cr, const Text& text);
   cairo_font_face_t* faces_[2] = {nullptr, nullptr};
   cairo_font_options_t* options_ = nullptr;
+  FormulaMasks formulas_;
 };
 
 }  // namespace warpreel
