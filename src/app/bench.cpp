@@ -14,10 +14,11 @@ namespace {
 struct BenchOptions {
   bool quick = false;
   std::string csv;
+  std::string only;
 };
 
 int Run(const BenchOptions& o) {
-  std::vector<bench::Table> tables = bench::RunAll(bench::Context{o.quick});
+  std::vector<bench::Table> tables = bench::RunAll(bench::Context{o.quick, o.only});
   if (!o.csv.empty()) {
     WriteFileAtomically(o.csv, bench::Csv(tables));
     fmt::print(stderr, "wrote {}\n", o.csv);
@@ -34,6 +35,10 @@ void AddBenchCommand(CLI::App& root, CommandRun& run) {
   cmd->add_flag("--quick", o->quick, "fewer samples, frames and settings: under a minute");
   cmd->add_option("--csv", o->csv, "also write every cell as CSV: table,row,column,value")
       ->type_name("FILE");
+  cmd->add_option("--only", o->only,
+                  "one section: warps, accuracy, quality, encoder, targets, reference, math")
+      ->check(CLI::IsMember(
+          {"warps", "accuracy", "quality", "encoder", "targets", "reference", "math"}));
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 

@@ -32,6 +32,7 @@ struct Table {
 /// What every section is given.
 struct Context {
   bool quick = false;
+  std::string only;  ///< the one section to run (its name for --only), or "" for all
 };
 
 /// Seconds on the steady clock since start.
@@ -107,6 +108,10 @@ Table TargetTable(const Context& context);
 /// Section 6: the reference scene against ffmpeg alone and matplotlib, when they are installed;
 /// nullopt (with the reason on stderr) when the scene file or the tools are missing.
 std::optional<Table> ReferenceTable(const Context& context);
+
+/// Section 7: typeset labels: the teaser's TeX run on a cold cache, the cache on a warm one, a
+/// frame drawn with them, and the render against --math plain.
+Table MathTable(const Context& context);
 
 /// Every section in turn, each printed as it is done, under a header naming the machine, its
 /// load average and the build; the tables, for --csv.

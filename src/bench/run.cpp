@@ -55,7 +55,9 @@ std::vector<Table> RunAll(const Context& context) {
   std::fflush(stdout);
 
   std::vector<Table> tables;
-  auto section = [&](const char* what, auto make) {
+  const auto wanted = [&](const char* id) { return context.only.empty() || context.only == id; };
+  auto section = [&](const char* id, const char* what, auto make) {
+    if (!wanted(id)) return;
     fmt::print(stderr, "bench: {}...\n", what);
     auto t0 = std::chrono::steady_clock::now();
     Table table = make(context);
@@ -63,16 +65,18 @@ std::vector<Table> RunAll(const Context& context) {
     PrintTable(table);
     tables.push_back(std::move(table));
   };
-  section("warps", WarpTable);
-  section("points versus picture accuracy", AccuracyTable);
-  section("quality presets", QualityTable);
-  section("encoder settings", EncoderTable);
-  section("drawing targets", TargetTable);
-  fmt::print(stderr, "bench: reference scene...\n");
-  if (std::optional<Table> reference = ReferenceTable(context)) {
+  section("warps", "warps", WarpTable);
+  section("accuracy", "points versus picture accuracy", AccuracyTable);
+  section("quality", "quality presets", QualityTable);
+  section("encoder", "encoder settings", EncoderTable);
+  section("targets", "drawing targets", TargetTable);
+  if (wanted("reference")) fmt::print(stderr, "bench: reference scene...\n");
+  if (std::optional<Table> reference =
+          wanted("reference") ? ReferenceTable(context) : std::nullopt) {
     PrintTable(*reference);
     tables.push_back(std::move(*reference));
   }
+  section("math", "typeset labels", MathTable);
   fmt::print("load average after the run: {}; total {:.1f} s\n", LoadAverage(),
              SecondsSince(start));
   return tables;
