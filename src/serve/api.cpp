@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "anim/timeline.h"
 #include "math/error.h"
 #include "render/compose.h"
+#include "render/labels.h"
 #include "scene/load.h"
 #include "serve/json.h"
 
@@ -149,13 +151,19 @@ std::string SceneJson(const Scene& scene, bool panels_in_file) {
 }
 
 DrawList ViewDrawList(const Scene& scene, const ViewQuery& q) {
+  // The labels as render draws them: after the scene's first picture they come from the cache
+  const auto typeset = [](const Scene& s) {
+    return std::make_shared<const LabelBook>(TypesetLabels(s, MathMode::Tex));
+  };
   if (q.stage) {
     Scene single = scene;
     single.panels = {scene.panels[q.panel]};
     StageCache cache(single);
+    cache.set_labels(typeset(single));
     return Composer(cache, q.width, q.height).still(0, *q.stage);
   }
   StageCache cache(scene);
+  cache.set_labels(typeset(scene));
   return Composer(cache, q.width, q.height).frame(FrameTime(q.frame));
 }
 
