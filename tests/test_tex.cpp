@@ -151,6 +151,22 @@ TEST_CASE("formulas are typeset in one TeX run, then come from the cache with no
   CHECK(lowest == Approx(first[1].depth).margin(0.05));
 }
 
+TEST_CASE("a dozen formulas are a dozen pages of one run, each read from its own page", "[tex]") {
+  REQUIRE(HaveTex());  // the set-up installs texlive-latex-base and dvisvgm
+  TempDir dir("tex-pages");
+  std::vector<tex::FormulaSource> formulas;
+  // x, xx, xxx...: each wider than the last, so a page read for another formula shows
+  for (int k = 1; k <= 12; ++k) formulas.push_back({std::string(k, 'x'), "a.toml:1:1"});
+  tex::TypesetCounts counts;
+  const std::vector<tex::Formula> set = tex::TypesetFormulas(formulas, InFolder(dir.path), &counts);
+  CHECK(counts.typeset == 12);
+  CHECK(counts.processes == 4);  // pages 01 to 12 of one dvisvgm run
+  for (int k = 1; k < 12; ++k) {
+    CHECK(set[k].outlines.size() == static_cast<std::size_t>(k + 1));
+    CHECK(set[k].advance > set[k - 1].advance);
+  }
+}
+
 TEST_CASE("a TeX error names the label's place, TeX's message and the formula, and is not cached",
           "[tex]") {
   REQUIRE(HaveTex());  // the set-up installs texlive-latex-base and dvisvgm

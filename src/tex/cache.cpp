@@ -13,8 +13,6 @@
 namespace warpreel::tex {
 namespace {
 
-constexpr std::string_view kMagic = "warpreel-formula 1\n";
-
 void AppendNumber(std::string& out, double v) {
   char digits[32];
   out.append(digits, std::to_chars(digits, digits + sizeof digits, v).ptr);
@@ -68,7 +66,7 @@ std::string DefaultCacheFolder() {
 }
 
 std::string SerializeFormula(const Formula& f) {
-  std::string out(kMagic);
+  std::string out(kEntryVersion);
   AppendNumber(out, f.advance), out += ' ';
   AppendNumber(out, f.height), out += ' ';
   AppendNumber(out, f.depth), out += '\n';
@@ -91,8 +89,8 @@ std::string SerializeFormula(const Formula& f) {
 }
 
 std::optional<Formula> DeserializeFormula(std::string_view bytes) {
-  if (!bytes.starts_with(kMagic)) return std::nullopt;
-  Reader r{bytes.substr(kMagic.size())};
+  if (!bytes.starts_with(kEntryVersion)) return std::nullopt;
+  Reader r{bytes.substr(kEntryVersion.size())};
   Formula f;
   f.advance = r.number(), f.height = r.number(), f.depth = r.number();
   while (r.ok) {

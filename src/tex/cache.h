@@ -11,6 +11,10 @@
 
 namespace warpreel::tex {
 
+/// The first line of every entry, and part of every key: a change to how outlines are read or
+/// converted changes it, so a cache written before is never read as the new conversion's.
+inline constexpr std::string_view kEntryVersion = "warpreel-formula 2\n";
+
 /// FNV-1a with 128 bits, as 32 hex digits: a name for a file, not a defence against collisions
 /// made on purpose (a scene's author can only spoil its own pictures with one).
 std::string HashHex(std::string_view bytes);

@@ -102,7 +102,8 @@ Tools FindTools(const FormulaCache& cache, const Limits& limits, TypesetCounts& 
 std::string Key(const std::string& formula, const Tools& tools) {
   std::string flags;
   for (const std::string& f : kDvisvgmFlags) flags += f + " ";
-  return HashHex(fmt::format("{}\n{}\n{}\n{}", kPreamble, tools.versions, flags, formula));
+  return HashHex(
+      fmt::format("{}{}\n{}\n{}\n{}", kEntryVersion, kPreamble, tools.versions, flags, formula));
 }
 
 [[noreturn]] void FailIn(const FormulaSource& f, const std::string& what) {
@@ -166,12 +167,9 @@ std::vector<Formula> RunTex(const std::vector<const FormulaSource*>& formulas, c
     const double em = kEmPoints * kBigPointsPerPoint, baseline = box.height * kBigPointsPerPoint;
     Formula f{{}, box.width / kEmPoints, box.height / kEmPoints, box.depth / kEmPoints};
     // From the page's big points, origin at the box's top left, to ems from the baseline's start
-    const double to_em[6] = {1 / em, 0, 0, 1 / em, 0, -baseline / em};
     for (Path& p : ParseDvisvgmPage(ReadFile(pages[k + 1]))) {
-      Path scaled;
-      scaled.verbs = p.verbs;
-      for (Vec2 q : p.points) scaled.points.push_back({to_em[0] * q.x, to_em[3] * q.y + to_em[5]});
-      f.outlines.push_back(std::move(scaled));
+      for (Vec2& q : p.points) q = {q.x / em, (q.y - baseline) / em};
+      f.outlines.push_back(std::move(p));
     }
     out.push_back(std::move(f));
   }
