@@ -11,6 +11,7 @@
 #include "render/raster.h"
 #include "render/svg.h"
 #include "scene/load.h"
+#include "serve/api.h"
 #include "tex/cache.h"
 #include "tex/sandbox.h"
 #include "tex/split.h"
@@ -312,4 +313,23 @@ label = '$r = \sqrt{u_1}$ and text'
   CHECK(again == fresh.draw(list).pixels);
   Rasterizer text;
   CHECK(text.draw(Composer(plain, 640, 360).frame(1.6)).pixels != again);
+}
+
+TEST_CASE("serve's pictures carry typeset labels, or the TeX source with --math plain", "[tex]") {
+  const Scene scene = LoadScene("cosine_hemisphere", {});
+  serve::ViewQuery still;
+  still.stage = 2;
+  const auto label = [](const DrawList& list) {
+    for (const DrawItem& item : list.items)
+      if (const auto* text = std::get_if<Text>(&item); text && text->utf8.starts_with("cosine-"))
+        return *text;
+    return Text{};
+  };
+  const Text plain = label(serve::ViewDrawList(scene, still, MathMode::Plain));
+  CHECK(plain.utf8.find(R"($\cos\theta = \sqrt{U_1}$)") != std::string::npos);
+  CHECK(!plain.typeset);
+  REQUIRE(HaveTex());  // the set-up installs texlive-latex-base and dvisvgm
+  const Text typeset = label(serve::ViewDrawList(scene, still, MathMode::Tex));
+  REQUIRE(typeset.typeset);
+  CHECK(typeset.typeset->formulas.size() == 3);
 }

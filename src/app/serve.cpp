@@ -46,7 +46,16 @@ void AddServeCommand(CLI::App& root, CommandRun& run) {
   cmd->add_option("--host", o->host,
                   "address to listen on; anything but loopback lets other machines in")
       ->capture_default_str();
-  cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
+  auto math = std::make_shared<std::string>("tex");
+  cmd->add_option("--math", *math,
+                  "tex: typeset the $...$ of labels with latex and dvisvgm (cached); plain: draw "
+                  "their TeX source as text")
+      ->check(CLI::IsMember({"tex", "plain"}))
+      ->capture_default_str();
+  cmd->callback([o, math, &run] {
+    o->plain_math = *math == "plain";
+    run = [o] { return Run(*o); };
+  });
 }
 
 }  // namespace warpreel

@@ -150,10 +150,10 @@ std::string SceneJson(const Scene& scene, bool panels_in_file) {
       scene.highlight.ids.size(), JsonBool(panels_in_file), panels);
 }
 
-DrawList ViewDrawList(const Scene& scene, const ViewQuery& q) {
+DrawList ViewDrawList(const Scene& scene, const ViewQuery& q, MathMode math) {
   // The labels as render draws them: after the scene's first picture they come from the cache
-  const auto typeset = [](const Scene& s) {
-    return std::make_shared<const LabelBook>(TypesetLabels(s, MathMode::Tex));
+  const auto typeset = [math](const Scene& s) {
+    return std::make_shared<const LabelBook>(TypesetLabels(s, math));
   };
   if (q.stage) {
     Scene single = scene;

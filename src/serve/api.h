@@ -4,6 +4,7 @@
 #include <string>
 
 #include "render/drawlist.h"
+#include "render/labels.h"
 #include "serve/query.h"
 
 namespace warpreel::serve {
@@ -19,8 +20,9 @@ bool PanelsInFile(const std::string& scene_arg, const Scene& scene);
 std::string SceneJson(const Scene& scene, bool panels_in_file);
 
 /// The picture of a view: the still of one stage, drawn as `warpreel stage` draws it (its panel
-/// alone), or a frame of the animation as `warpreel render` draws it.
-DrawList ViewDrawList(const Scene& scene, const ViewQuery& query);
+/// alone), or a frame of the animation as `warpreel render` draws it, its labels' math as math
+/// says.
+DrawList ViewDrawList(const Scene& scene, const ViewQuery& query, MathMode math = MathMode::Tex);
 
 /// GET /api/command: {"render": the video at these settings, "still": this picture alone}.
 std::string CommandJson(const std::string& scene_arg, const Scene& scene, const ViewQuery& query);

@@ -128,7 +128,7 @@ struct Server::Impl {
     Slot slot(picture_slots);
     if (!slot) return Busy(res, fmt::format("{} pictures", options.picture_slots).c_str());
     auto t0 = std::chrono::steady_clock::now();
-    DrawList list = ViewDrawList(scene, q);
+    DrawList list = ViewDrawList(scene, q, options.plain_math ? MathMode::Plain : MathMode::Tex);
     double compose = MillisecondsSince(t0);
     Send(res, list, png);
     res.set_header("Server-Timing", fmt::format("draw;dur={:.1f}, compose;dur={:.1f}",

@@ -14,6 +14,7 @@ struct Options {
   int connections = 8;    ///< connections served at once; as many more wait, the rest get 503
   int picture_slots = 3;  ///< pictures drawn at once; more get 503 rather than a queue
   int stats_slots = 2;    ///< chi-square tests run at once, likewise
+  bool plain_math = false;  ///< --math plain: labels' TeX drawn as text, no TeX run
 };
 
 class Server {
