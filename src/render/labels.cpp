@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "math/error.h"
@@ -69,8 +70,12 @@ LabelBook TypesetLabels(const Scene& scene, MathMode mode, const tex::TypesetOpt
   }
   std::vector<tex::Formula> set = tex::TypesetFormulas(formulas, options, counts);
   std::size_t next = 0;
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
-  cairo_t* cr = cairo_create(surface);
+  // The text runs measured as the raster draws them; large, since unhinted advances scale
+  using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+  using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
+  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1), cairo_surface_destroy);
+  ContextPtr context(cairo_create(surface.get()), cairo_destroy);
+  cairo_t* cr = context.get();
   TextPainter painter;
   constexpr double kSize = 256;
   for (std::size_t i = 0; i < texts.size(); ++i) {
@@ -92,8 +97,6 @@ LabelBook TypesetLabels(const Scene& scene, MathMode mode, const tex::TypesetOpt
     }
     book.labels_.emplace(std::pair(texts[i].text, texts[i].bold), std::move(label));
   }
-  cairo_destroy(cr);
-  cairo_surface_destroy(surface);
   return book;
 }
 

@@ -25,6 +25,9 @@ class LabelBook {
   void attach(DrawList& list) const;
   bool empty() const { return labels_.empty(); }
 
+ private:
+  friend LabelBook TypesetLabels(const Scene&, MathMode, const tex::TypesetOptions&,
+                                 tex::TypesetCounts*);
   std::map<std::pair<std::string, bool>, std::shared_ptr<const TypesetLabel>> labels_;
 };
 
