@@ -32,6 +32,7 @@ struct Table {
 /// What every section is given.
 struct Context {
   bool quick = false;
+  std::string only;  ///< the one section to run (its name for --only), or "" for all
 };
 
 /// Seconds on the steady clock since start.
@@ -108,7 +109,10 @@ Table TargetTable(const Context& context);
 /// nullopt (with the reason on stderr) when the scene file or the tools are missing.
 std::optional<Table> ReferenceTable(const Context& context);
 
-/// Section 7: a scene's own warps (tests/bench/formulas.toml) beside the built-ins they copy;
+/// Section 7: typeset labels: the teaser's TeX run on a cold cache, the cache on a warm one, a
+/// frame drawn with them, and the render against --math plain.
+Table MathTable(const Context& context);
+/// Section 8: a scene's own warps (tests/bench/formulas.toml) beside the built-ins they copy;
 /// nullopt when the file is not found.
 std::optional<Table> FormulaTable(const Context& context);
 

@@ -4,8 +4,10 @@
 #include <cairo.h>
 
 #include <optional>
+#include <string>
 
 #include "render/drawlist.h"
+#include "render/formula_masks.h"
 
 namespace warpreel {
 
@@ -16,7 +18,7 @@ void SetSourceColor(cairo_t* cr, const Rgba& c);
 /// least two), with butt caps and mitred joins at SVG's miter limit 4.
 void TracePolyline(cairo_t* cr, const Polyline& line);
 
-/// Draws Text items; resolves the regular and bold faces on first use.
+/// Draws Text items, typeset ones too; resolves the regular and bold faces on first use.
 class TextPainter {
  public:
   TextPainter() = default;
@@ -31,11 +33,16 @@ class TextPainter {
   /// nothing is drawn). Throws UserError if fontconfig cannot find kFontFamily (another font
   /// would change every label's pixels).
   std::optional<Ink> draw(cairo_t* cr, const Text& text);
+  /// The advance of utf8 (valid UTF-8) at size px, as draw places it.
+  double advance(cairo_t* cr, const std::string& utf8, double size, bool bold);
 
  private:
   cairo_font_face_t* face(bool bold);
+  void select(cairo_t* cr, double size, bool bold);
+  std::optional<Ink> draw_typeset(cairo_t* cr, const Text& text);
   cairo_font_face_t* faces_[2] = {nullptr, nullptr};
   cairo_font_options_t* options_ = nullptr;
+  FormulaMasks formulas_;
 };
 
 }  // namespace warpreel

@@ -93,7 +93,7 @@ Stage StageAt(const toml::node& node, const WarpLookup& warps) {
     std::string_view key = k.str();
     if (key == "warp") continue;
     if (key == "label")
-      stage.label = TextAt(v, key, kMaxTextBytes);
+      stage.label = TextAt(v, key, kMaxTextBytes), stage.label_where = Where(v.source());
     else if (key == "hold")
       stage.hold = SecondsAt(v, key);
     else if (key == "transition")
@@ -325,7 +325,7 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
   scene.source = source;
   for (auto&& [k, v] : root) RejectUnknownKey(k, v, kTopKeys, "the scene");
   if (const toml::node* title = root.get("title"))
-    scene.title = TextAt(*title, "title", kMaxTextBytes);
+    scene.title = TextAt(*title, "title", kMaxTextBytes), scene.title_where = Where(title->source());
   if (const toml::node* points = root.get("points"))
     ReadPoints(TableAt(*points, "points"), scene, allow_huge ? kMaxHugePointCount : kMaxPointCount);
   if (const toml::node* view = root.get("view")) ReadView(TableAt(*view, "view"), scene.view);
@@ -339,8 +339,8 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
     FailAt(root.source(),
            "the scene has no [[stage]]; add one with warp = \"square\", for example");
   if (stages) {
-    scene.panels.push_back(
-        {scene.title, StagesAt(*stages, stages->source(), warps), std::nullopt, std::nullopt});
+    scene.panels.push_back({scene.title, scene.title_where, StagesAt(*stages, stages->source(), warps),
+                            std::nullopt, std::nullopt});
   } else {
     for (const toml::node& p : ArrayAt(*panels, "panel")) {
       const toml::table& t = TableAt(p, "a panel");
@@ -351,7 +351,7 @@ Scene SceneFromTable(const toml::table& root, const std::string& source, const s
       for (auto&& [k, v] : t) RejectUnknownKey(k, v, kPanelKeys, "a [[panel]]");
       Panel panel;
       if (const toml::node* title = t.get("title"))
-        panel.title = TextAt(*title, "title", kMaxTextBytes);
+        panel.title = TextAt(*title, "title", kMaxTextBytes), panel.title_where = Where(title->source());
       const toml::node* s = t.get("stage");
       if (!s) FailAt(t.source(), "this panel has no [[panel.stage]]");
       panel.stages = StagesAt(*s, t.source(), warps);

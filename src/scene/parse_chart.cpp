@@ -52,9 +52,9 @@ Panel ChartPanelAt(const toml::table& t, const WarpLookup& warps) {
       return static_cast<int>(n);
     };
     if (key == "title")
-      panel.title = TextAt(v, key, kMaxTextBytes);
+      panel.title = TextAt(v, key, kMaxTextBytes), panel.title_where = Where(v.source());
     else if (key == "label")
-      chart.label = TextAt(v, key, kMaxTextBytes);
+      chart.label = TextAt(v, key, kMaxTextBytes), chart.label_where = Where(v.source());
     else if (key == "quantity") {
       const std::string& q = StringAt(v, key);
       auto it = std::find(std::begin(kQuantities), std::end(kQuantities), q);

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "anim/timeline.h"
 #include "math/error.h"
 #include "render/compose.h"
+#include "render/labels.h"
 #include "scene/load.h"
 #include "serve/json.h"
 
@@ -142,14 +144,20 @@ std::string SceneJson(const Scene& scene, bool panels_in_file) {
       scene.highlight.ids.size(), JsonBool(panels_in_file), panels);
 }
 
-DrawList ViewDrawList(const Scene& scene, const ViewQuery& q) {
+DrawList ViewDrawList(const Scene& scene, const ViewQuery& q, MathMode math) {
+  // The labels as render draws them: after the scene's first picture they come from the cache
+  const auto typeset = [math](const Scene& s) {
+    return std::make_shared<const LabelBook>(TypesetLabels(s, math));
+  };
   if (q.stage) {
     Scene single = scene;
     single.panels = {scene.panels[q.panel]};
     StageCache cache(single);
+    cache.set_labels(typeset(single));
     return Composer(cache, q.width, q.height).still(0, *q.stage);
   }
   StageCache cache(scene);
+  cache.set_labels(typeset(scene));
   return Composer(cache, q.width, q.height).frame(FrameTime(q.frame));
 }
 
