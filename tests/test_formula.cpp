@@ -147,6 +147,11 @@ TEST_CASE("every mistake in a [[warp]] is an error at its file:line:col", "[form
   CHECK_THAT(ErrorOf(Replace(kCone, "z >= cos_max ?", "u1 >= cos_max ?")),
              Catch::Contains("scene.toml:11:8: pdf of warp \"cone\": unknown name \"u1\"; a pdf "
                              "or an inverse reads x, y, z"));
+  // An unknown function, at its name
+  CHECK_THAT(
+      ErrorOf(Replace(kCone, "\"r*cos(phi)\"", "\"r*coss(phi)\"")),
+      Catch::StartsWith("scene.toml:10:14: sample x of warp \"cone\": unknown function \"coss\"; "
+                        "did you mean \"cos\""));
   // A syntax error, where the parser stopped
   CHECK_THAT(ErrorOf(Replace(kCone, "\"r*cos(phi)\"", "\"r*(cos(phi)\"")),
              Catch::StartsWith("scene.toml:10:") && Catch::Contains("sample x") &&

@@ -297,4 +297,43 @@ TEST_CASE("serve: a bad scene fails before binding, a taken port with a message"
   CHECK_THROWS_WITH(b.Bind(), Catch::Contains("cannot listen on 127.0.0.1"));
 }
 
+TEST_CASE("serve: the scene file is followed on disk, a broken edit answered with its error",
+          "[serve]") {
+  Served s;
+  auto first = s.Get("/api/version");
+  REQUIRE(first);
+  REQUIRE(first->status == 200);
+  CHECK_THAT(first->body, Catch::Contains("\"error\":null"));
+  auto again = s.Get("/api/version");
+  REQUIRE(again);
+  CHECK(again->body == first->body);  // nothing changed, the same version
+
+  // An edit that loads: a new version, and the pictures and the scene read the new file
+  test::WriteFile(s.scene, std::string(kScene) + "\n[view]\nscale = 1.5\n");
+  auto edited = s.Get("/api/version");
+  REQUIRE(edited);
+  CHECK(edited->body != first->body);
+  CHECK_THAT(edited->body, Catch::Contains("\"error\":null"));
+  auto scene = s.Get("/api/scene");
+  REQUIRE(scene);
+  CHECK(scene->status == 200);
+
+  // A broken edit: its line, column and message, as the loader gives them
+  test::WriteFile(s.scene, std::string(kScene) + "\n[[stage]]\nwarp = \"cosine_hemisphre\"\n");
+  auto broken = s.Get("/api/version");
+  REQUIRE(broken);
+  CHECK(broken->status == 200);
+  CHECK_THAT(broken->body, Catch::Contains("ggx.toml:") &&
+                               Catch::Contains("did you mean \\\"cosine_hemisphere\\\"?"));
+  auto picture = s.Get("/api/frame.svg?stage=1");
+  REQUIRE(picture);
+  CHECK(picture->status == 400);
+  // Mended: a newer version without an error
+  test::WriteFile(s.scene, kScene);
+  auto mended = s.Get("/api/version");
+  REQUIRE(mended);
+  CHECK_THAT(mended->body, Catch::Contains("\"error\":null"));
+  CHECK(mended->body != edited->body);
+}
+
 }  // namespace warpreel

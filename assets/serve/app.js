@@ -30,6 +30,10 @@ class Lane {
     this.wanted = url;
     if (!this.busy) this.pump();
   }
+  /// The same URL means something new once the scene file has changed: ask it again.
+  forget() {
+    this.last = null;
+  }
   async pump() {
     this.busy = true;
     document.body.classList.add(`busy-${this.name}`);
@@ -489,17 +493,58 @@ async function copy(button) {
   setTimeout(() => { button.textContent = 'copy'; }, 1200);
 }
 
-async function start() {
+/// The scene as the server reads it now: title, time bar, and the controls built anew.
+async function loadScene() {
   const res = await fetch('/api/scene', { cache: 'no-store' });
   if (!res.ok) {
     setError('scene', (await res.text()).trim());
-    return;
+    return false;
   }
   scene = await res.json();
   $('title').textContent = scene.title || scene.name;
   $('source').textContent = `${scene.source} · ${scene.points.count} points · ${scene.duration} s`;
   document.title = `${scene.name} · warpreel serve`;
   $('time').max = scene.frames - 1;
+  state.frame = Math.min(state.frame, scene.frames - 1);
+  $('time').value = state.frame;
+  return true;
+}
+
+// --- edit, save, see: the page follows the scene file on disk ---------------------------------
+
+let seenVersion = null;
+async function watchFile() {
+  try {
+    const res = await fetch('/api/version', { cache: 'no-store' });
+    if (res.ok) {
+      const v = await res.json();
+      if (seenVersion !== null && v.version !== seenVersion) {
+        if (v.error) {
+          // A broken edit: its message, and the last good picture stays
+          setError('scene', v.error);
+        } else if (await loadScene()) {
+          setError('scene', null);
+          paramsFor = '';
+          state.panel = Math.min(state.panel, scene.panels.length - 1);
+          state.still = null;
+          buildStages();
+          buildPoints();
+          buildView();
+          for (const lane of [pictureLane, commandLane, statsLane, histogramLane]) lane.forget();
+          update();
+          document.body.dataset.reloads = String(Number(document.body.dataset.reloads || 0) + 1);
+        }
+      }
+      if (!v.error || seenVersion === null) seenVersion = v.version;
+    }
+  } catch {
+    // The server is gone or busy; ask again
+  }
+  setTimeout(watchFile, 400);
+}
+
+async function start() {
+  if (!(await loadScene())) return;
   $('time').addEventListener('input', () => {
     state.still = null;
     state.frame = Number($('time').value);
@@ -524,6 +569,7 @@ async function start() {
   buildView();
   update();
   document.body.dataset.ready = 'true';
+  watchFile();
 }
 
 start().catch((e) => setError('scene', `the page could not start: ${e.message}`));

@@ -250,6 +250,20 @@ std::shared_ptr<const FormulaWarp> FormulaWarp::Compile(Spec spec) {
                            : "; a pdf or an inverse reads x, y, z and the parameters";
         fail(f.where(at), r.what, fmt::format("unknown name \"{}\"{}", token, hint));
       }
+      // "coss(x)": muparser reads an unknown function as a name, then trips on its parenthesis
+      if (at < f.text.size() && f.text[at] == '(') {
+        std::size_t end = at;
+        while (end > 0 && f.text[end - 1] == ' ') --end;
+        std::size_t begin = end;
+        while (begin > 0 && (std::isalnum(static_cast<unsigned char>(f.text[begin - 1])) ||
+                             f.text[begin - 1] == '_'))
+          --begin;
+        std::string name = f.text.substr(begin, end - begin);
+        if (!name.empty() && std::find(FunctionNames().begin(), FunctionNames().end(), name) ==
+                                 FunctionNames().end())
+          fail(f.where(begin), r.what,
+               fmt::format("unknown function \"{}\"{}", name, DidYouMean(name, FunctionNames())));
+      }
       fail(f.where(at), r.what, ParserMessage(e));
     }
     // muparser lists the names it does not know among the used ones: each is checked here
@@ -296,8 +310,14 @@ std::shared_ptr<const FormulaWarp> FormulaWarp::Compile(Spec spec) {
   std::string coordinates_text;
   for (std::size_t i = 0; i < s.sample.size(); ++i)
     coordinates_text += fmt::format("{}{}", i ? ", " : "", s.sample[i].text);
-  warp->description_ = fmt::format("the scene's own: ({}) = ({})",
-                                   coordinates == 2 ? "x, y" : "x, y, z", coordinates_text);
+  // Every formula, so two versions of a warp never share a description (serve caches by it)
+  std::string lets_text, inverse_text;
+  for (const Binding& b : s.lets) lets_text += fmt::format("{} = {}; ", b.name, b.formula.text);
+  for (const Formula& f : s.inverse)
+    inverse_text += fmt::format("{}{}", inverse_text.empty() ? "" : ", ", f.text);
+  warp->description_ = fmt::format("the scene's own: {}({}) = ({}); pdf {}; inverse ({})",
+                                   lets_text, coordinates == 2 ? "x, y" : "x, y, z",
+                                   coordinates_text, s.pdf ? s.pdf->text : "none", inverse_text);
   return warp;
 }
 

@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
+#include <mutex>
 #include <thread>
 
 #include <fmt/format.h>
@@ -14,6 +16,7 @@
 #include "scene/load.h"
 #include "serve/api.h"
 #include "serve/assets.h"
+#include "serve/json.h"
 #include "serve/queue.h"
 #include "serve/stats.h"
 
@@ -86,6 +89,11 @@ struct Server::Impl {
   std::counting_semaphore<> picture_slots, stats_slots;
   StatsCache stats;
   std::thread thread;
+  // What Version() last saw of the scene file
+  std::mutex file_mutex;
+  std::string file_stamp = "unread";
+  int file_version = 0;
+  std::string file_error;
 
   explicit Impl(Options o)
       : options(std::move(o)),
@@ -113,6 +121,34 @@ struct Server::Impl {
     Fail(res, 404,
          fmt::format("{}: not found; this server has its page at / and an API under /api/",
                      Printable(path)));
+  }
+
+  /// The scene file as last seen: a number that grows with every change on disk, and the error
+  /// of loading the changed file, if it does not load (the page keeps its last good picture and
+  /// shows the error). A built-in scene never changes.
+  void Version(const QueryParams& params, Response& res) {
+    RejectUnknownParams(params, {});
+    std::lock_guard lock(file_mutex);
+    std::error_code ec;
+    std::filesystem::path path(options.scene);
+    auto stamp = std::filesystem::last_write_time(path, ec);
+    auto size = ec ? 0 : std::filesystem::file_size(path, ec);
+    std::string now =
+        ec ? std::string() : fmt::format("{} {}", stamp.time_since_epoch().count(), size);
+    if (now != file_stamp) {
+      if (!file_stamp.empty() || !now.empty()) ++file_version;
+      file_stamp = now;
+      file_error.clear();
+      try {
+        LoadScene(options.scene);
+      } catch (const UserError& e) {
+        file_error = e.what();
+      }
+    }
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(fmt::format("{{\"version\":{},\"error\":{}}}", file_version,
+                                file_error.empty() ? "null" : JsonString(file_error)),
+                    kJsonType);
   }
 
   void SceneInfo(const QueryParams& params, Response& res) {
@@ -194,6 +230,7 @@ struct Server::Impl {
       if (path.starts_with("/api/")) {
         QueryParams params = ParseQueryString(req.target);
         if (path == "/api/scene") return SceneInfo(params, res);
+        if (path == "/api/version") return Version(params, res);
         if (path == "/api/frame.svg") return Picture(params, res, false);
         if (path == "/api/frame.png") return Picture(params, res, true);
         if (path == "/api/stats") return Stats(params, res, nullptr);

@@ -14,7 +14,8 @@ namespace {
 
 // Every parameter at full precision: two settings share a result only when they are equal
 std::string CacheKey(const Warp& warp, const WarpParams& p) {
-  std::string key(warp.name());
+  // A scene's own warp has its formulas in its description: an edited file makes a new key
+  std::string key = fmt::format("{} {}", warp.name(), warp.description());
   for (const ParamSpec& spec : warp.params()) {
     if (spec.vector) {
       const Vec3& v = *p.Vector(spec.name);

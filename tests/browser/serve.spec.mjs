@@ -6,7 +6,7 @@
 // Exits 77 (ctest's SKIP_RETURN_CODE) when Chromium or playwright-core is missing:
 //   apt-get install -y chromium && npm ci --prefix tests/browser
 import { spawn } from 'node:child_process';
-import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 
@@ -178,6 +178,37 @@ try {
   await page.screenshot({ path: screenshot, fullPage: true });
   console.log(`screenshot: ${screenshot}`);
   check(foreign.length === 0, `nothing fetched from elsewhere ${foreign.join(' ')}`);
+
+  // Edit, save, see: a scene file edited on disk is followed by the page within about a second,
+  // and a broken edit shows its error while the last good picture stays
+  server.child.kill('SIGTERM');
+  const folder = mkdtempSync(path.join(tmpdir(), 'warpreel-watch-'));
+  const file = path.join(folder, 'mine.toml');
+  const scene = (scale) => `[[warp]]\nname = "mine"\ndomain = "disk"\nparams = { k = { value = ${scale}, min = 0, max = 1 } }\n` +
+    `sample = ["k*sqrt(u1)*cos(2*pi*u2)", "k*sqrt(u1)*sin(2*pi*u2)"]\n[[stage]]\nwarp = "mine"\n`;
+  writeFileSync(file, scene(0.5));
+  server = await serve(file);
+  await page.goto(server.url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
+  await page.waitForFunction(() => Number(document.getElementById('picture').dataset.version) >= 1);
+  const shown = await page.locator('#picture').getAttribute('data-version');
+  const t0 = Date.now();
+  writeFileSync(file, scene(0.9));
+  await page.waitForFunction((v) => document.body.dataset.reloads === '1' &&
+    Number(document.getElementById('picture').dataset.version) > Number(v), shown, { timeout: 10000 });
+  console.log(`an edit on disk reached the page in ${Date.now() - t0} ms`);
+  check(Date.now() - t0 < 5000, 'the page follows an edit of the scene file');
+  const good = await page.locator('#picture').getAttribute('src');
+  writeFileSync(file, scene(0.9).replace('sqrt(u1)*cos', 'sqrt(u1)*coss'));
+  await page.waitForFunction(() => !document.getElementById('error').hidden, null, { timeout: 10000 });
+  const message = await page.locator('#error').textContent();
+  check(/mine\.toml:\d+:\d+: .*unknown function "coss"/.test(message), `a broken edit shows its line and column: ${message}`);
+  check((await page.locator('#picture').getAttribute('src')) === good, 'the last good picture stays');
+  writeFileSync(file, scene(0.7));
+  await page.waitForFunction(() => document.body.dataset.reloads === '2' && document.getElementById('error').hidden,
+    null, { timeout: 10000 });
+  check(true, 'a mended file clears the error');
+  rmSync(folder, { recursive: true, force: true });
   check(consoleErrors.length === 0, `no script errors ${consoleErrors.join('; ')}`);
   console.log('PASS');
 } catch (e) {
