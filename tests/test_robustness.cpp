@@ -168,6 +168,35 @@ std::vector<Hostile> HostileScenes() {
            }() +
            "]\n",
        Render(), "1001 stages are more than the 1000", 1},
+      // A scene's own warps (tests/test_formula.cpp has every message of the formula compiler)
+      {"an unknown name in a formula",
+       "[[warp]]\nname = \"w\"\ndomain = \"disk\"\nsample = [\"sqrt(u1)*cos(2*pi*u3)\", \"rr\"]\n"
+       "[[stage]]\nwarp = \"w\"\n",
+       Render(), "scene.toml:4:37: sample y of warp \"w\": unknown name \"rr\"", 1},
+      {"a root of a negative at some u",
+       "[[warp]]\nname = \"w\"\ndomain = \"plane\"\nsample = [\"sqrt(u1 - 0.5)\", \"u2\"]\n"
+       "[[stage]]\nwarp = \"w\"\n",
+       Render(), "sample x = sqrt(u1 - 0.5) (scene.toml:4:12) is NaN at u = (0, 0)", 1},
+      {"a formula of 5 kB",
+       "[[warp]]\nname = \"w\"\ndomain = \"plane\"\nsample = [\"u1" + std::string(5000, ' ') +
+           "\", \"u2\"]\n[[stage]]\nwarp = \"w\"\n",
+       Render(), "the formula is 5002 bytes long; at most 4096", 1},
+      {"65 lets",
+       "[[warp]]\nname = \"w\"\ndomain = \"plane\"\nlet = [" +
+           [] {
+             std::string s;
+             for (int i = 0; i < 65; ++i) s += "\"a" + std::to_string(i) + " = u1\",";
+             return s;
+           }() +
+           "]\nsample = [\"u1\", \"u2\"]\n[[stage]]\nwarp = \"w\"\n",
+       Render(), "warp \"w\" has 65 let bindings; at most 64", 1},
+      {"a keyframed parameter outside its range",
+       "[[warp]]\nname = \"w\"\ndomain = \"disk\"\nparams = { k = { value = 0.5, min = 0, max = 1 "
+       "} }\n"
+       "sample = [\"k*sqrt(u1)*cos(2*pi*u2)\", \"k*sqrt(u1)*sin(2*pi*u2)\"]\n[[stage]]\nwarp = "
+       "\"w\"\n"
+       "k = { keys = [[0, 0.5], [0.1, 2]] }\n",
+       Render(), "k = 2 is outside [0, 1]", 1},
       // TeX math in labels (tests/test_tex.cpp has the loop and the writes outside TeX's folder)
       {"a TeX error", kStage + "label = '$\\cos\\thetaa$'\n", Render(),
        "scene.toml:4:9: in label: Undefined control sequence at \"\\thetaa\" in $\\cos\\thetaa$",
