@@ -117,6 +117,12 @@ DrawList RandomList(std::mt19937& rng, int width, int height, Rgba background) {
     list.items.emplace_back(
         Polyline{std::move(spike), {1, 1, 1, 1}, width, i % 2 == 1, i == 3 ? 5.0f : 0.0f, i < 2});
   }
+  for (int i = 0; i < 2; ++i) {
+    // a filled cell of a warped grid, outlined or not
+    Polyline cell{{point(), point(), point(), point()}, {1, 1, 1, 1}, i == 0 ? 0.0f : 1.5f, true};
+    cell.fill = {0.2f, 0.8f, u(rng), 0.45f};
+    list.items.emplace_back(std::move(cell));
+  }
   for (int i = 0; i < 3; ++i) {
     const Rect rect{point(), point(), {1, 0.5f, 0, 0.7f}};
     list.items.emplace_back(std::in_place_type<Rect>, rect);

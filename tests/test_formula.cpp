@@ -2,12 +2,15 @@
 // test of their pdf against their map, and a message with a position for every mistake.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "anim/timeline.h"
 #include "math/error.h"
+#include "render/compose.h"
 #include "render/stage_points.h"
+#include "render/svg.h"
 #include "scene/load.h"
 #include "stats/jacobian.h"
 #include "stats/pointwise.h"
@@ -227,4 +230,34 @@ TEST_CASE("colour by density: each point's derived density relative to uniform",
   for (int i = 0; i < tc.points().size(); ++i) CHECK(d[i] == Approx(2 * w[i].z).epsilon(1e-9));
   CHECK_THAT(ErrorOf(kCone + "\n[view]\ncolor = \"densty\"\n"),
              Catch::Contains("color is \"u\"") && Catch::Contains("not \"densty\""));
+}
+
+TEST_CASE("a warped grid's cells are shaded by their density, in the raster and in SVG",
+          "[formula]") {
+  Scene scene = LoadScene("triangle_formulas");
+  REQUIRE(scene.view.grid_lines);
+  StageCache cache(scene);
+  Composer composer(cache, 854, 480);
+  for (int panel : {0, 1}) {
+    DrawList list = composer.still(panel, 1);
+    std::vector<Rgba> fills;
+    for (const DrawItem& item : list.items)
+      if (const auto* line = std::get_if<Polyline>(&item); line && HasFill(*line))
+        fills.push_back(line->fill);
+    INFO("panel " << panel);
+    REQUIRE(fills.size() ==
+            static_cast<std::size_t>(scene.view.grid_resolution * scene.view.grid_resolution));
+    // ColorOfDensity's lightness grows with density: the naive map's cells run from crowded to
+    // sparse, the corrected map's are all alike
+    auto light = [](const Rgba& c) { return c.r + c.g + c.b; };
+    auto [lo, hi] =
+        std::minmax_element(fills.begin(), fills.end(),
+                            [&](const Rgba& a, const Rgba& b) { return light(a) < light(b); });
+    if (panel == 0)
+      CHECK(light(*hi) - light(*lo) > 0.5f);
+    else
+      CHECK(light(*hi) - light(*lo) < 1e-3f);
+    // Both backends draw the fill: pixels of a cell's colour, and a filled SVG polygon
+    CHECK_THAT(ToSvg(list), Catch::Contains("<polygon points=") && Catch::Contains("fill-opacity"));
+  }
 }

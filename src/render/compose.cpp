@@ -250,7 +250,8 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   if (!same_guides) add_guides(guides_a, static_cast<float>(1 - state.s));
   add_guides(guides_b, same_guides ? 1.0f : static_cast<float>(state.s));
   if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
-    DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list);
+    DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list,
+                   view.color_density);
 
   // Points: samples of both stages (keyframed ones sampled now), morphed, projected, sorted
   const PointSet& points = cache_->points();

@@ -44,12 +44,23 @@ struct Polyline {
   /// A hint that the same line (colour aside) is drawn in the next frames too, as a planar
   /// domain's outline is: the raster keeps its coverage and only blends it in again.
   bool still = false;
+  /// The inside filled with this colour first (a closed shape: a warped grid's cell shaded by its
+  /// density); alpha 0 fills nothing.
+  Rgba fill{0, 0, 0, 0};
   friend bool operator==(const Polyline&, const Polyline&) = default;
 };
 
 /// True for a line the backends draw: two or more points, all finite, and a positive width.
 inline bool HasStroke(const Polyline& line) {
   if (line.points.size() < 2 || !(line.width > 0)) return false;
+  for (Vec2f p : line.points)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  return true;
+}
+
+/// True for a shape the backends fill: three or more points, all finite, a visible fill.
+inline bool HasFill(const Polyline& line) {
+  if (line.points.size() < 3 || !(line.fill.a > 0)) return false;
   for (Vec2f p : line.points)
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
   return true;

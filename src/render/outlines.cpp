@@ -1,7 +1,9 @@
 #include "render/outlines.h"
 
+#include "render/colormap.h"
 #include "render/move.h"
 #include "render/stage_points.h"
+#include "stats/jacobian.h"
 #include "warps/triangle.h"
 
 namespace warpreel {
@@ -117,12 +119,56 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
 }
 
 void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const WarpParams& pb,
-                    double s, int resolution, const Camera& camera, float px, DrawList& list) {
+                    double s, int resolution, const Camera& camera, float px, DrawList& list,
+                    bool shade) {
   constexpr int kSteps = 96;
   constexpr double kEdge = 1e-3;  // keeps unbounded warps finite at u = 0 and 1
   Rgba color = Faded(kGuide, 0.30f);
   const Embedding embed_a(a, pa), embed_b(b, pb);
   const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
+  if (shade) {
+    // Each cell's density at its centre in both stages, relative to uniform on each domain
+    const int n = resolution;
+    std::vector<double> da(static_cast<std::size_t>(n) * n), db(da.size());
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        double u[4] = {(i + 0.5) / n, (j + 0.5) / n, 0.5, 0.5};
+        da[j * n + i] = DensityFromMap(*a.warp, pa, {u, 4}).density;
+        db[j * n + i] = DensityFromMap(*b.warp, pb, {u, 4}).density;
+      }
+    ToRelative(a, pa, da), ToRelative(b, pb, db);
+    const CameraFrame frame = camera.Frame();
+    constexpr int kEdgeSteps = 6;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        double la = std::log2(da[j * n + i]), lb = std::log2(db[j * n + i]);
+        if (!std::isfinite(la)) la = lb;
+        if (!std::isfinite(lb)) lb = la;
+        if (!std::isfinite(la)) continue;
+        Polyline cell;
+        cell.width = 0;
+        cell.closed = true;
+        cell.fill = Faded(ColorOfDensity(std::exp2(la + (lb - la) * s)), 0.45f);
+        // Round the cell's four edges, each bent by the map
+        const double c0[2] = {double(i) / n, double(j) / n},
+                     c1[2] = {double(i + 1) / n, double(j + 1) / n};
+        const double corners[5][2] = {
+            {c0[0], c0[1]}, {c1[0], c0[1]}, {c1[0], c1[1]}, {c0[0], c1[1]}, {c0[0], c0[1]}};
+        for (int e = 0; e < 4; ++e)
+          for (int k = 0; k < kEdgeSteps; ++k) {
+            double t = double(k) / kEdgeSteps;
+            double u[4] = {std::clamp(corners[e][0] + (corners[e + 1][0] - corners[e][0]) * t,
+                                      kEdge, 1 - kEdge),
+                           std::clamp(corners[e][1] + (corners[e + 1][1] - corners[e][1]) * t,
+                                      kEdge, 1 - kEdge),
+                           0.5, 0.5};
+            Vec3 wa = embed_a(a.warp->sample(std::span<const double>(u, 4), pa));
+            Vec3 wb = embed_b(b.warp->sample(std::span<const double>(u, 4), pb));
+            cell.points.push_back(Vec2f(frame.Project(move(wa, wb, s))));
+          }
+        list.items.emplace_back(std::move(cell));
+      }
+  }
   for (int axis = 0; axis < 2; ++axis)
     for (int j = 0; j <= resolution; ++j) {
       std::vector<Vec3> world;

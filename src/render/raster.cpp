@@ -147,6 +147,16 @@ struct Rasterizer::Impl {
     cairo_surface_mark_dirty(surface.get());
   }
   void draw(const Polyline& line) {
+    if (HasFill(line)) {
+      TracePolyline(cr.get(), line);
+      SetSourceColor(cr.get(), line.fill);
+      cairo_fill(cr.get());
+      float x0 = line.points[0].x, x1 = x0, y0 = line.points[0].y, y1 = y0;
+      for (Vec2f p : line.points)
+        x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+        y1 = std::max(y1, p.y);
+      image.damage.mark(x0, y0, x1, y1, 1);  // antialiased edges
+    }
     if (!HasStroke(line)) return;  // the SVG writer skips the same lines
     // Whether a line goes through a mask depends on the line alone, never on the frames drawn
     // before, so the pixels do not depend on which thread drew what

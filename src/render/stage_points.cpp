@@ -59,6 +59,11 @@ std::vector<double> RelativeDensities(const Stage& stage, const WarpParams& para
   std::vector<double> out(static_cast<std::size_t>(points.size()));
   for (int i = 0; i < points.size(); ++i)
     out[i] = DensityFromMap(*stage.warp, params, {points.point(i), 4}).density;
+  ToRelative(stage, params, out);
+  return out;
+}
+
+void ToRelative(const Stage& stage, const WarpParams& params, std::vector<double>& out) {
   double uniform = 0;
   switch (stage.warp->domain()) {
     case Domain::Square:
@@ -81,13 +86,12 @@ std::vector<double> RelativeDensities(const Stage& stage, const WarpParams& para
       std::vector<double> finite;
       for (double d : out)
         if (std::isfinite(d)) finite.push_back(d);
-      if (finite.empty()) return out;
+      if (finite.empty()) return;
       std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
       uniform = finite[finite.size() / 2];
     }
   }
   for (double& d : out) d /= uniform;
-  return out;
 }
 
 const std::vector<double>& StageCache::densities(int p, int k) const {

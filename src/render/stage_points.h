@@ -21,6 +21,8 @@ std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, cons
 /// has no square Jacobian or a point's stencil straddles a branch.
 std::vector<double> RelativeDensities(const Stage& stage, const WarpParams& params,
                                       const PointSet& points);
+/// Densities of the stage's map, made relative as RelativeDensities does, in place.
+void ToRelative(const Stage& stage, const WarpParams& params, std::vector<double>& densities);
 
 /// Domain coordinates to world coordinates for drawing, for one stage with one set of parameters
 /// (worked out once for many points: a triangle's box, the domain). Triangles are centred and

@@ -133,6 +133,18 @@ struct Writer {
   }
 
   void operator()(const Polyline& line) {
+    if (HasFill(line)) {
+      out += "<polygon points=\"";
+      for (std::size_t i = 0; i < line.points.size(); ++i) {
+        if (i) out += ' ';
+        AppendNumber(out, line.points[i].x);
+        out += ',';
+        AppendNumber(out, line.points[i].y);
+      }
+      out += "\"";
+      AppendPaint(out, "fill", line.fill);
+      out += "/>\n";
+    }
     if (!HasStroke(line)) return;
     out += line.closed ? "<polygon points=\"" : "<polyline points=\"";
     for (std::size_t i = 0; i < line.points.size(); ++i) {
