@@ -10,6 +10,7 @@
 
 #include "math/dual.h"
 #include "math/rng.h"
+#include "stats/chi2.h"
 #include "warps/disk.h"
 #include "warps/gaussian.h"
 #include "warps/hemisphere.h"
@@ -93,16 +94,7 @@ std::vector<WarpParams> Variants(const Warp& warp) {
 }
 
 std::string Describe(const Warp& w, const WarpParams& p) {
-  std::string s(w.name());
-  for (const ParamSpec& spec : w.params()) {
-    if (spec.vector) {
-      Vec3 v = *p.Vector(spec.name);
-      s += fmt::format(" {}=({:.6g},{:.6g},{:.6g})", spec.name, v.x, v.y, v.z);
-    } else {
-      s += fmt::format(" {}={:.6g}", spec.name, *p.Scalar(spec.name));
-    }
-  }
-  return s;
+  return std::string(w.name()) + " " + DescribeParams(w, p);
 }
 
 std::string Str(const std::array<double, 4>& u, int d) {

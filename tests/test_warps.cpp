@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "stats/chi2.h"
 #include "warps/microfacet.h"
 #include "warps/normal_cdf.h"
 #include "warps/triangle.h"
@@ -73,16 +74,7 @@ std::vector<WarpParams> ParamSets(std::string_view name) {
 }
 
 std::string Describe(const Warp& w, const WarpParams& p) {
-  std::string s(w.name());
-  for (const ParamSpec& spec : w.params()) {
-    if (spec.vector) {
-      Vec3 v = *p.Vector(spec.name);
-      s += fmt::format(" {}=({:.6g},{:.6g},{:.6g})", spec.name, v.x, v.y, v.z);
-    } else {
-      s += fmt::format(" {}={:.6g}", spec.name, *p.Scalar(spec.name));
-    }
-  }
-  return s;
+  return std::string(w.name()) + " " + DescribeParams(w, p);
 }
 
 template <typename V>

@@ -133,27 +133,25 @@ struct Writer {
   }
 
   void operator()(const Polyline& line) {
-    if (HasFill(line)) {
-      out += "<polygon points=\"";
+    auto points = [&] {
       for (std::size_t i = 0; i < line.points.size(); ++i) {
         if (i) out += ' ';
         AppendNumber(out, line.points[i].x);
         out += ',';
         AppendNumber(out, line.points[i].y);
       }
-      out += "\"";
+      out += '"';
+    };
+    if (HasFill(line)) {
+      out += "<polygon points=\"";
+      points();
       AppendPaint(out, "fill", line.fill);
       out += "/>\n";
     }
     if (!HasStroke(line)) return;
     out += line.closed ? "<polygon points=\"" : "<polyline points=\"";
-    for (std::size_t i = 0; i < line.points.size(); ++i) {
-      if (i) out += ' ';
-      AppendNumber(out, line.points[i].x);
-      out += ',';
-      AppendNumber(out, line.points[i].y);
-    }
-    out += "\" fill=\"none\"";
+    points();
+    out += " fill=\"none\"";
     AppendPaint(out, "stroke", line.color);
     AppendAttribute(out, "stroke-width", line.width);
     if (line.dash > 0) AppendAttribute(out, "stroke-dasharray", line.dash);
