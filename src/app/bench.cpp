@@ -36,9 +36,10 @@ void AddBenchCommand(CLI::App& root, CommandRun& run) {
   cmd->add_option("--csv", o->csv, "also write every cell as CSV: table,row,column,value")
       ->type_name("FILE");
   cmd->add_option("--only", o->only,
-                  "one section: warps, accuracy, quality, encoder, targets, reference, math")
+                  "one section: warps, accuracy, quality, encoder, targets, reference, math, "
+                  "formulas")
       ->check(CLI::IsMember(
-          {"warps", "accuracy", "quality", "encoder", "targets", "reference", "math"}));
+          {"warps", "accuracy", "quality", "encoder", "targets", "reference", "math", "formulas"}));
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 

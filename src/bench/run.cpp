@@ -56,32 +56,25 @@ std::vector<Table> RunAll(const Context& context) {
 
   std::vector<Table> tables;
   const auto wanted = [&](const char* id) { return context.only.empty() || context.only == id; };
+  // A section whose make returns nullopt (a file or a tool it needs is missing) prints nothing
   auto section = [&](const char* id, const char* what, auto make) {
     if (!wanted(id)) return;
     fmt::print(stderr, "bench: {}...\n", what);
     auto t0 = std::chrono::steady_clock::now();
-    Table table = make(context);
-    table.notes.push_back(fmt::format("(section measured in {:.1f} s)", SecondsSince(t0)));
-    PrintTable(table);
-    tables.push_back(std::move(table));
+    std::optional<Table> table = make(context);
+    if (!table) return;
+    table->notes.push_back(fmt::format("(section measured in {:.1f} s)", SecondsSince(t0)));
+    PrintTable(*table);
+    tables.push_back(std::move(*table));
   };
   section("warps", "warps", WarpTable);
   section("accuracy", "points versus picture accuracy", AccuracyTable);
   section("quality", "quality presets", QualityTable);
   section("encoder", "encoder settings", EncoderTable);
   section("targets", "drawing targets", TargetTable);
-  if (wanted("reference")) fmt::print(stderr, "bench: reference scene...\n");
-  if (std::optional<Table> reference =
-          wanted("reference") ? ReferenceTable(context) : std::nullopt) {
-    PrintTable(*reference);
-    tables.push_back(std::move(*reference));
-  }
+  section("reference", "reference scene", ReferenceTable);
   section("math", "typeset labels", MathTable);
-  fmt::print(stderr, "bench: a scene's own warps...\n");
-  if (std::optional<Table> formulas = FormulaTable(context)) {
-    PrintTable(*formulas);
-    tables.push_back(std::move(*formulas));
-  }
+  section("formulas", "a scene's own warps", FormulaTable);
   fmt::print("load average after the run: {}; total {:.1f} s\n", LoadAverage(),
              SecondsSince(start));
   return tables;
