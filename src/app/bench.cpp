@@ -37,9 +37,9 @@ void AddBenchCommand(CLI::App& root, CommandRun& run) {
       ->type_name("FILE");
   cmd->add_option("--only", o->only,
                   "one section: warps, accuracy, quality, encoder, targets, reference, math, "
-                  "formulas")
-      ->check(CLI::IsMember(
-          {"warps", "accuracy", "quality", "encoder", "targets", "reference", "math", "formulas"}));
+                  "formulas, frames")
+      ->check(CLI::IsMember({"warps", "accuracy", "quality", "encoder", "targets", "reference",
+                             "math", "formulas", "frames"}));
   cmd->callback([o, &run] { run = [o] { return Run(*o); }; });
 }
 

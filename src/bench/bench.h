@@ -115,6 +115,9 @@ Table MathTable(const Context& context);
 /// Section 8: a scene's own warps (tests/bench/formulas.toml) beside the built-ins they copy;
 /// nullopt when the file is not found.
 std::optional<Table> FormulaTable(const Context& context);
+/// Section 9: a frame's own cost (compose, draw, convert) for every built-in scene at 10k points
+/// and 1080p, apart from the encoder.
+Table FrameTable(const Context& context);
 
 /// Every section in turn, each printed as it is done, under a header naming the machine, its
 /// load average and the build; the tables, for --csv.

@@ -75,6 +75,7 @@ std::vector<Table> RunAll(const Context& context) {
   section("reference", "reference scene", ReferenceTable);
   section("math", "typeset labels", MathTable);
   section("formulas", "a scene's own warps", FormulaTable);
+  section("frames", "a frame's cost per scene", FrameTable);
   fmt::print("load average after the run: {}; total {:.1f} s\n", LoadAverage(),
              SecondsSince(start));
   return tables;
