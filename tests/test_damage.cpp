@@ -113,7 +113,7 @@ DrawList RandomList(std::mt19937& rng, int width, int height, Rgba background) {
     std::vector<Vec2f> spike = {a, a + Vec2f(60 * u(rng), 8 * u(rng)),
                                 a + Vec2f(120 * u(rng), 2 * u(rng))};
     const float width = 1 + 7 * u(rng);
-    // still ones through a coverage mask, the others stroked by Cairo
+    // still ones through a coverage mask, the others drawn by the line raster
     list.items.emplace_back(
         Polyline{std::move(spike), {1, 1, 1, 1}, width, i % 2 == 1, i == 3 ? 5.0f : 0.0f, i < 2});
   }

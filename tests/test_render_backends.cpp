@@ -515,3 +515,66 @@ TEST_CASE("the AVX-512 and the portable mask blend give the same pixels and dama
   CHECK_FALSE(one.damage.dirty(150 / Damage::kTileWidth, 100 / Damage::kTileHeight));
   CHECK_FALSE(one.damage.dirty(75 / Damage::kTileWidth, 24 / Damage::kTileHeight));  // a corner
 }
+
+TEST_CASE("moving lines keep the ink and place of Cairo's stroke", "[render]") {
+  // What the line raster draws instead of Cairo for a line that moves: a 3D outline's circle, a
+  // dashed parallel, a warped grid's thin line of short segments, a steep and a shallow line,
+  // one leaving the frame; each against Cairo's own stroke on the same background
+  std::vector<Polyline> lines;
+  Polyline circle;
+  for (int i = 0; i < 128; ++i)
+    circle.points.push_back({float(400 + 300 * std::cos(2 * kPi * i / 128)),
+                             float(250 + 200 * std::sin(2 * kPi * i / 128))});
+  circle.closed = true;
+  circle.width = 1.6f;
+  circle.color = {0.62f, 0.66f, 0.74f, 0.55f};
+  lines.push_back(circle);
+  Polyline dashed = circle;
+  dashed.width = 1.12f, dashed.dash = 5, dashed.color.a = 0.3f;
+  for (Vec2f& p : dashed.points) p = 0.6f * p + Vec2f(100, 60);
+  lines.push_back(dashed);
+  Polyline grid;
+  for (int i = 0; i <= 96; ++i)
+    grid.points.push_back({float(60 + 6 * i), float(420 - 40 * std::sin(i / 30.0))});
+  grid.width = 1, grid.color = {0.62f, 0.66f, 0.74f, 0.3f};
+  lines.push_back(grid);
+  lines.push_back(Polyline{{{700, 20}, {730, 470}}, {1, 1, 1, 1}, 1.6f});
+  lines.push_back(Polyline{{{20, 30}, {780, 52}}, {0.2f, 0.9f, 1, 0.8f}, 2.5f});
+  lines.push_back(Polyline{{{600, 300}, {900, 420}}, {1, 0.8f, 0.2f, 1}, 1.6f});
+  for (const Polyline& line : lines) {
+    REQUIRE(!line.still);
+    DrawList list;
+    list.width = 800;
+    list.height = 500;
+    list.items.push_back(line);
+    Rasterizer raster;
+    const Image& ours = raster.draw(list);
+    Image theirs = ours;
+    for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
+      std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
+    cairo_surface_t* surface = cairo_image_surface_create_for_data(
+        theirs.pixels.data(), CAIRO_FORMAT_ARGB32, theirs.width, theirs.height, theirs.stride);
+    cairo_t* cr = cairo_create(surface);
+    TracePolyline(cr, line);
+    SetSourceColor(cr, line.color);
+    cairo_stroke(cr);
+    cairo_destroy(cr);
+    cairo_surface_destroy(surface);
+    // Ink: how far each pixel's green moved from the background's, summed; and the worst pixel
+    const int background = ours.pixels[1];
+    double ink_ours = 0, ink_theirs = 0;
+    int worst = 0;
+    for (std::size_t i = 1; i < ours.pixels.size(); i += 4) {
+      ink_ours += ours.pixels[i] - background;
+      ink_theirs += theirs.pixels[i] - background;
+      worst = std::max(worst, std::abs(int(ours.pixels[i]) - int(theirs.pixels[i])));
+    }
+    INFO("points " << line.points.size() << ", width " << line.width << ", dash " << line.dash
+                   << ": ink " << ink_ours << " against Cairo's " << ink_theirs << ", worst pixel "
+                   << worst);
+    CHECK(ink_theirs > 1000);
+    CHECK(std::abs(ink_ours - ink_theirs) <= 0.04 * ink_theirs);
+    // the same pixels to within 40% of the line's full strength: the same place, width and dashes
+    CHECK(worst <= 0.4 * std::abs(ColorByte(line.color.g) - background) * line.color.a + 2);
+  }
+}

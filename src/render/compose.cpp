@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 
 #include "render/colormap.h"
-#include "render/move.h"
 #include "render/labels.h"
+#include "render/move.h"
 #include "render/outlines.h"
 
 namespace warpreel {

@@ -49,7 +49,8 @@ class Composer {
     double title_y, label_y;
   };
   Layout PanelLayout(int p) const;
-  Camera StageCamera(const Stage& stage, const View& view, const Layout& layout, double orbit_t) const;
+  Camera StageCamera(const Stage& stage, const View& view, const Layout& layout,
+                     double orbit_t) const;
   double OrbitTime(int p, double t) const;
   PanelTime PanelTimeOf(int p, const TimelineState& state, double t) const;
   void DrawPanel(int p, const PanelTime& time, DrawList& list) const;

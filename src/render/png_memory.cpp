@@ -12,8 +12,8 @@ namespace warpreel {
 namespace {
 
 void Put32(std::string& out, std::uint32_t v) {
-  const char bytes[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
-                         static_cast<char>(v)};
+  const char bytes[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                         static_cast<char>(v >> 8), static_cast<char>(v)};
   out.append(bytes, 4);
 }
 
@@ -23,7 +23,8 @@ void Chunk(std::string& out, const char* type, const std::string& data) {
   std::size_t start = out.size();
   out.append(type, 4);
   out += data;
-  uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(out.data() + start), static_cast<uInt>(out.size() - start));
+  uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(out.data() + start),
+                    static_cast<uInt>(out.size() - start));
   Put32(out, static_cast<std::uint32_t>(crc));
 }
 
@@ -92,7 +93,8 @@ std::string EncodePng(const Image& image) {
     }
     filtered[0] = 1;  // Sub
     for (std::size_t i = 0; i < row_bytes; ++i)
-      filtered[1 + i] = static_cast<std::uint8_t>(row[i] - (i >= std::size_t(channels) ? row[i - channels] : 0));
+      filtered[1 + i] =
+          static_cast<std::uint8_t>(row[i] - (i >= std::size_t(channels) ? row[i - channels] : 0));
     z.next_in = filtered.data();
     z.avail_in = static_cast<uInt>(filtered.size());
     pump(Z_NO_FLUSH);
@@ -104,9 +106,9 @@ std::string EncodePng(const Image& image) {
   std::string header;
   Put32(header, static_cast<std::uint32_t>(w));
   Put32(header, static_cast<std::uint32_t>(h));
-  header += static_cast<char>(8);                 // bits per channel
-  header += static_cast<char>(opaque ? 2 : 6);    // RGB or RGBA
-  header += std::string("\0\0\0", 3);             // deflate, adaptive filtering, no interlace
+  header += static_cast<char>(8);               // bits per channel
+  header += static_cast<char>(opaque ? 2 : 6);  // RGB or RGBA
+  header += std::string("\0\0\0", 3);           // deflate, adaptive filtering, no interlace
   Chunk(png, "IHDR", header);
   Chunk(png, "IDAT", compressed);
   Chunk(png, "IEND", "");

@@ -14,6 +14,7 @@
 
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
+#include "render/line_raster.h"
 #include "render/png_memory.h"
 #include "render/raster_text.h"
 #include "render/stroke_masks.h"
@@ -91,6 +92,7 @@ struct Rasterizer::Impl {
   ContextPtr cr;
   DotSprites sprites;
   StrokeMasks strokes;
+  LineRaster lines;
   TextPainter text;
   /// The last frame was drawn to the end on last_background, so image.damage holds for it.
   bool last_complete = false;
@@ -166,7 +168,14 @@ struct Rasterizer::Impl {
       cairo_surface_mark_dirty(surface.get());
       if (masked) return;
     }
-    DrawPolyline(cr.get(), line, image.damage);  // a moving line, or one across much of the frame
+    if (!line.still) {
+      // A moving line: drawn by our own code, far cheaper than Cairo's scan conversion
+      cairo_surface_flush(surface.get());
+      lines.draw(line, image);
+      cairo_surface_mark_dirty(surface.get());
+      return;
+    }
+    DrawPolyline(cr.get(), line, image.damage);  // a still line across much of the frame
   }
   void draw(const Rect& rect) { DrawRect(cr.get(), rect, image.damage); }
   void draw(const Text& t) {

@@ -58,6 +58,21 @@ bool SameShape(const Polyline& a, const Polyline& b) {
 
 }  // namespace
 
+void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint32_t argb,
+                   bool portable) {
+  const std::uint8_t a = argb >> 24;
+#if defined(__x86_64__)
+  if (!portable && cpu::HasAvx512()) {
+    (a == 255 ? BlendRunAvx512<true> : BlendRunAvx512<false>)(d, cover, n, argb);
+    return;
+  }
+#endif
+  std::uint8_t channel[4];
+  std::memcpy(channel, &argb, 4);
+  for (int x = 0; x < n; ++x, d += 4)
+    for (int k = 0; k < 4; ++k) d[k] = OverByte(d[k], cover[x], channel[k], a);
+}
+
 PixelBox StrokeReach(const Polyline& line, int width, int height) {
   Vec2f lo = line.points[0], hi = lo;
   for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -154,27 +169,10 @@ bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
   const std::uint32_t argb = PremultipliedArgb(line.color);
   const std::uint8_t a = argb >> 24;
   if (a == 0) return true;
-  std::uint8_t channel[4];
-  std::memcpy(channel, &argb, 4);
-#if defined(__x86_64__)
-  const auto blend = !portable && cpu::HasAvx512()
-                         ? (a == 255 ? BlendRunAvx512<true> : BlendRunAvx512<false>)
-                         : nullptr;
-#else
-  void (*blend)(std::uint8_t*, const std::uint8_t*, int, std::uint32_t) = nullptr;
-#endif
   for (const Mask::Run& run : m->runs) {
     const std::uint8_t* cover = m->coverage.data() + std::size_t(run.y) * m->stride;
     std::uint8_t* row = image.pixels.data() + std::size_t(m->y0 + run.y) * image.stride + 4 * m->x0;
-    if (blend) {
-      blend(row + 4 * run.x0, cover + run.x0, run.x1 - run.x0, argb);
-      continue;
-    }
-    for (int x = run.x0; x < run.x1; ++x) {
-      const std::uint16_t c = cover[x];
-      std::uint8_t* d = row + 4 * x;
-      for (int k = 0; k < 4; ++k) d[k] = OverByte(d[k], c, channel[k], a);
-    }
+    BlendCoverage(row + 4 * run.x0, cover + run.x0, run.x1 - run.x0, argb, portable);
   }
   if (image.damage.known)
     for (const PixelBox& box : m->touched) image.damage.mark(box.x0, box.y0, box.x1, box.y1);

@@ -4,7 +4,8 @@
 // scene) only blends the mask in with the line's colour, as the dot blitter blends its sprites.
 // The raster sends the lines marked still through here, cached or not, so their pixels do not
 // depend on which frames a rasterizer drew before; a mask costs more than a stroke the first time
-// (0.1 ms or so for a 700 px circle), so moving lines are stroked straight onto the frame.
+// (0.1 ms or so for a 700 px circle), so moving lines are drawn by the line raster instead
+// (render/line_raster.h).
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -24,6 +25,12 @@ struct PixelBox {
 /// miter's reach (miter limit 4 x half the width) and a pixel for the antialiased edge, in whole
 /// pixels, clipped to the frame. line.points not empty.
 PixelBox StrokeReach(const Polyline& line, int width, int height);
+
+/// Blends n pixels at d with colour argb (premultiplied ARGB32) at the coverage bytes cover, one
+/// per pixel ("over", as OverByte; coverage 0 leaves a pixel exactly as it was), eight at a time
+/// with AVX-512 where the CPU has it unless portable.
+void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint32_t argb,
+                   bool portable = false);
 
 class StrokeMasks {
  public:

@@ -1,0 +1,45 @@
+#pragma once
+// Thin anti-aliased polylines drawn by our own code, for lines that move from frame to frame (a
+// 3D domain's outline as the camera orbits, a warped grid during a move): Cairo's scan converter
+// steps 15 sub-rows per pixel row over the whole height of a path, which made a frame's few
+// guide lines cost 1.5-3.5 ms at 1080p, more than its 10k dots. Each pixel's coverage here is
+// computed from its distance to the segments near it, on the rows and columns they cross only.
+#include <cstdint>
+#include <vector>
+
+#include "render/drawlist.h"
+#include "render/raster.h"
+
+namespace warpreel {
+
+/// Strokes polylines as Cairo would with butt caps (the ends are cut square), the union of the
+/// segments' bands (a pixel near a joint is blended once, with the larger coverage; joints come
+/// out rounded where Cairo mitres them, which for the gentle turns of guide lines is the same to
+/// within a few levels), and dashes of line.dash on, line.dash off from the first point. Coverage
+/// of a pixel is the overlap of its box with the band across the segment, the box filter of an
+/// axis-aligned line, exact for horizontal and vertical lines. Blended "over" with the same
+/// 8-bit arithmetic as the dots and the stroke masks.
+class LineRaster {
+ public:
+  /// Draws line's stroke (HasStroke) onto image, marking the tiles it touches in image.damage.
+  /// Pixels drawn are those of a fresh drawing whatever the raster drew before.
+  void draw(const Polyline& line, Image& image);
+
+ private:
+  /// One straight piece of a stroke; cap_start and cap_end cut the band square at its ends (a
+  /// path's ends and dashes' ends), else the end is rounded to join its neighbour.
+  struct Piece {
+    Vec2f a, b;
+    bool cap_start = false, cap_end = false;
+  };
+  void cover(const Piece& piece, float half_width, int width, int height);
+  void blend(std::uint32_t argb, Image& image);
+
+  std::vector<Piece> pieces_;
+  std::vector<std::uint8_t> mask_;   ///< the frame's coverage, zero outside draw()
+  std::vector<std::uint8_t> tiles_;  ///< Damage-sized tiles touched by the current line
+  std::vector<int> touched_;         ///< their indices, in the order first touched
+  int width_ = 0, height_ = 0, columns_ = 0, rows_ = 0;
+};
+
+}  // namespace warpreel
