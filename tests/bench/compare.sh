@@ -7,6 +7,8 @@
 #   tests/bench/compare.sh                  # WARPREEL=path/to/warpreel to pick the binary
 #   RUNS=5 tests/bench/compare.sh           # timed runs per command (default 3)
 #   QUICK=1 tests/bench/compare.sh          # 480p only, no 40 s memory run, no lookahead table
+#   SCENES="cosine_hemisphere ggx" tests/bench/compare.sh   # only these of the every-scene table
+#   SCENES_ONLY=1 tests/bench/compare.sh    # the every-scene table alone
 #
 # Needs hyperfine, ffmpeg and GNU time (/usr/bin/time); python3-matplotlib for the matplotlib
 # rows. Manim CE is not installable here (not in Debian, no PyPI): its numbers are the issue's.
@@ -37,6 +39,7 @@ for tool in hyperfine ffmpeg /usr/bin/time; do
 done
 RUNS=${RUNS:-3}
 QUICK=${QUICK:-0}
+SCENES_ONLY=${SCENES_ONLY:-0}
 PY=""
 for candidate in python3 /usr/bin/python3; do
   if "$candidate" -c 'import matplotlib, numpy' 2> /dev/null; then PY=$candidate && break; fi
@@ -121,6 +124,7 @@ row() { rows+=("$(printf '%-44s %10s %10s %8s  %-22s %s' "$@")"); }
 # 1. The reference scene against the peers ------------------------------------------------------
 sizes=("draft 854x480 15")
 [[ $QUICK == 1 ]] || sizes+=("final 1920x1080 60")
+[[ $SCENES_ONLY == 1 ]] && sizes=()
 declare -A ours floor installed peer mem_ours mem_floor mem_peer
 for entry in "${sizes[@]}"; do
   read -r quality size fps <<< "$entry"
@@ -146,7 +150,7 @@ for entry in "${sizes[@]}"; do
 done
 
 # 2. 10k dots at 1080p60 against ffmpeg encoding the same frames, for three presets -------------
-if [[ $QUICK != 1 ]]; then
+if [[ $QUICK != 1 && $SCENES_ONLY != 1 ]]; then
   "$W" render "$scene" --quality final --set points.count=10000 -o "$work/dots.y4m" --quiet
   for preset in ultrafast veryfast medium; do
     echo "== 10k dots, 1920x1080 at 60 fps, preset $preset ($RUNS interleaved rounds)"
@@ -164,7 +168,37 @@ if [[ $QUICK != 1 ]]; then
   rm -f "$work/dots.y4m"
 fi
 
-# 3. GIF, still, memory ------------------------------------------------------------------------
+# 3. Every built-in scene at 10k points, 1080p60, its costliest 4 s, against the floor ------------
+# (issue 20). The window of each scene is the 240 frames that cost us the most to draw (its 3D
+# stages orbiting, its grids moving), found once with `warpreel bench --only frames`' timings
+# over every frame; SCENES="ggx triangle" runs only those. Targets: the median of the rounds'
+# ratios <= 1.10 at veryfast and medium, <= 1.15 at ultrafast.
+declare -A window=([box_muller_gaussian]=780:1020 [cosine_hemisphere]=60:300 [ggx]=60:300
+                   [importance_sampling]=60:300 [spherical_cap]=60:300)
+scene_rows=()
+if [[ $QUICK != 1 ]]; then
+  for name in $("$W" list scenes | awk '{ print $1 }'); do
+    [[ -n ${SCENES:-} && " $SCENES " != *" $name "* ]] && continue
+    frames=${window[$name]:-0:240}
+    "$W" render "$name" --quality final --count 10000 --frames "$frames" -o "$work/scene.y4m" --quiet
+    for preset in ultrafast veryfast medium; do
+      echo "== $name frames $frames, 10k points, 1920x1080 at 60 fps, preset $preset ($RUNS interleaved rounds)"
+      interleaved "$work/scene_${name}_$preset.csv" \
+        warpreel "$W render $name --quality final --count 10000 --frames $frames --preset $preset -o $work/w.mp4 --quiet" \
+        floor "${off[*]} ffmpeg -y -loglevel error -i $work/scene.y4m -c:v libx264 -crf 23 -preset $preset -pix_fmt yuv420p $work/f.mp4"
+      read -r a _ <<< "$(stat_of "$work/scene_${name}_$preset.csv" warpreel)"
+      read -r b _ <<< "$(stat_of "$work/scene_${name}_$preset.csv" floor)"
+      r=$(round_ratio "$work/scene_${name}_$preset.csv" warpreel floor)
+      limit=$([[ $preset == ultrafast ]] && echo 1.15 || echo 1.10)
+      scene_rows+=("$(printf '%-22s %-10s %-10s %10s %10s %8s  %-8s %s' "$name" "$frames" "$preset" "${a}s" \
+        "${b}s" "$r" "≤ $limit" "$(met "$r" "$limit")")")
+    done
+    rm -f "$work/scene.y4m"
+  done
+fi
+
+# 4. GIF, still, memory ------------------------------------------------------------------------
+if [[ $SCENES_ONLY != 1 ]]; then
 echo "== GIF 480p15 and the 10k-point still"
 hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/misc.csv" \
   -n gif "$W render $scene --quality draft -o $work/ref.gif --quiet" \
@@ -184,10 +218,13 @@ if [[ $QUICK != 1 ]]; then
   mem40u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast "${long[@]}" -o "$work/long.mp4" --quiet)
 fi
 
-# The table --------------------------------------------------------------------------------------
+fi
+
+# The tables -------------------------------------------------------------------------------------
 echo
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
+if [[ $SCENES_ONLY != 1 ]]; then
 printf '%-30s %16s %16s %16s %16s %12s\n' "reference scene (mean ± sd s)" "warpreel" "ffmpeg floor" \
   "ffmpeg, THP on" "matplotlib" "Manim CE*"
 for entry in "${sizes[@]}"; do
@@ -232,10 +269,18 @@ row "  of which process start (warpreel --version)" "${startup}s" "—" "—" ""
 printf '%s\n' "${rows[@]}"
 [[ ${#dots_rows[@]} -gt 0 ]] && printf '%s\n' "${dots_rows[@]}"
 echo "(10k dots blitted into a 1080p frame and the SVG frame of 10k dots: warpreel bench, section 5.)"
+fi
+if [[ ${#scene_rows[@]} -gt 0 ]]; then
+  echo
+  printf '%-22s %-10s %-10s %10s %10s %8s  %-8s %s\n' "every scene, 10k points" "frames" "preset" "warpreel" \
+    "floor" "ratio" "target" "met"
+  printf '%s\n' "${scene_rows[@]}"
+  echo "(mean wall times of the rounds; ratio: the median of the rounds' own ratios, warpreel / floor)"
+fi
 
-# 4. What x264's lookahead and preset cost in memory, time, size and quality at 1080p (the README's
+# 5. What x264's lookahead and preset cost in memory, time, size and quality at 1080p (the README's
 # --lookahead table): one run each, PSNR of the MP4 against our lossless y4m of the same frames
-if [[ $QUICK != 1 ]]; then
+if [[ $QUICK != 1 && $SCENES_ONLY != 1 ]]; then
   echo
   "$W" render "$scene" --quality final -o "$work/ref.y4m" --quiet
   printf '%-36s %8s %8s %8s %9s\n' "1080p60 4 s, crf 23" "wall s" "peak MB" "kB" "PSNR dB"
