@@ -1,16 +1,20 @@
 #include "render/compose.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include <fmt/format.h>
 
 #include "render/colormap.h"
-#include "render/move.h"
 #include "render/labels.h"
+#include "render/move.h"
 #include "render/outlines.h"
 
 namespace warpreel {
@@ -66,6 +70,42 @@ std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params,
   for (double w : weight)
     radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
   return radii;
+}
+
+// A point's place in the back-to-front order: its depth as an unsigned key that orders as the
+// depths do (-0 as +0, which compares equal to it; NaN is mapped to -inf before), and its id.
+struct DepthKey {
+  std::uint64_t key;
+  int id;
+};
+
+std::uint64_t KeyOfDepth(double depth) {
+  if (depth == 0) depth = 0;
+  const auto bits = std::bit_cast<std::uint64_t>(depth);
+  constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
+  return bits & kSign ? ~bits : bits | kSign;
+}
+
+// Sorts keys listed by ascending id by key, then id: a stable LSD radix sort keeps equal keys in
+// id order, so the order is the one std::sort of the (depth, id) pairs gives, in a few linear
+// passes instead of n log n comparisons. scratch is the passes' other buffer.
+void SortByDepth(std::vector<DepthKey>& keys, std::vector<DepthKey>& scratch) {
+  constexpr int kBits = 11, kPasses = (64 + kBits - 1) / kBits, kBins = 1 << kBits;
+  constexpr std::uint64_t kMask = kBins - 1;
+  std::array<std::array<std::uint32_t, kBins>, kPasses> count{};
+  for (const DepthKey& k : keys)
+    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k.key >> (pass * kBits)) & kMask];
+  scratch.resize(keys.size());
+  for (int pass = 0; pass < kPasses; ++pass) {
+    const int shift = pass * kBits;
+    std::array<std::uint32_t, kBins>& bins = count[pass];
+    // A digit every key shares leaves the order as it is (the top digits of nearby depths)
+    if (bins[(keys[0].key >> shift) & kMask] == keys.size()) continue;
+    std::uint32_t start = 0;
+    for (std::uint32_t& bin : bins) start += std::exchange(bin, start);
+    for (const DepthKey& k : keys) scratch[bins[(k.key >> shift) & kMask]++] = k;
+    keys.swap(scratch);
+  }
 }
 
 /// The colour scale of ColorOfDensity, upright, centred on (x, y): density relative to uniform.
@@ -269,23 +309,24 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
   // zeroes 400 kB to overwrite it
   thread_local std::vector<Vec3> world;
-  // Back to front: by depth, then by id; the pairs sort without reaching into other arrays
-  thread_local std::vector<std::pair<double, int>> order;
+  // Back to front: by depth, then by id; the keys sort without reaching into other arrays
+  thread_local std::vector<DepthKey> order, sort_scratch;
   world.resize(n), order.resize(n);
   const Embedding embed_a(a, pa), embed_b(b, pb);
   const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
-  bool sorted = true;  // as the ids ascend, the pairs are sorted when the depths do not descend
+  bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
     Vec3 wa = embed_a(xa[i]);
     world[i] = state.a == state.b ? wa : move(wa, embed_b(xb[i]), state.s);
     double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
-    sorted = sorted && !(i > 0 && depth < order[i - 1].first);
-    order[i] = {depth, i};
+    const std::uint64_t key = KeyOfDepth(depth);
+    sorted = sorted && !(i > 0 && key < order[i - 1].key);
+    order[i] = {key, i};
   }
   // Planar stages seen from above have one depth: the id order is already sorted
-  if (!sorted) std::sort(order.begin(), order.end());
+  if (!sorted) SortByDepth(order, sort_scratch);
 
   double base =
       view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
@@ -322,7 +363,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   emphasised.outline_color = {1, 1, 1, 0.95f};
   dots.dots.reserve(n);
   for (const auto& entry : order) {
-    const int i = entry.second;
+    const int i = entry.id;
     if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z))
       continue;
     float scale = static_cast<float>(
