@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -32,44 +33,47 @@ WarpParams StageParams(const Stage& stage, double t) {
   return stage.tracks.empty() ? stage.params : ParamsAt(stage, t);
 }
 
-struct Estimate {
-  double mean = 0, variance = 0;
-};
-
-// The Monte Carlo estimate of the stage's integrand from its samples: the mean of f/pdf and the
-// sample variance of one term (the estimator's variance is that over N).
-Estimate EstimateOf(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x) {
-  Estimate e;
-  if (x.empty()) return e;
+// The world positions of the samples x of a stage with params, and with an integrand each one's
+// Monte Carlo weight f/pdf as a radius factor sqrt(weight / mean weight), so dot areas are
+// proportional to f/pdf, and the estimate: the mean of f/pdf and the sample variance of one term
+// (the estimator's variance is that over N).
+void PreparePoints(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x,
+                   StagePoints& out) {
+  const Embedding embed(stage, params);
+  out.world.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) out.world[i] = embed(x[i]);
+  out.radii.clear();
+  out.mean = out.variance = 0;
+  if (!stage.integrand) return;
+  thread_local std::vector<double> weight;
+  weight.resize(x.size());
   double sum = 0, sum2 = 0;
-  for (const Vec3& w : x) {
-    double pdf = stage.warp->pdf(w, params);
-    double weight = pdf > 0 ? stage.integrand->f(w) / pdf : 0.0;
-    sum += weight;
-    sum2 += weight * weight;
-  }
-  double n = static_cast<double>(x.size());
-  e.mean = sum / n;
-  e.variance = x.size() > 1 ? std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) : 0.0;
-  return e;
-}
-
-// Radius factors sqrt(weight / mean weight), so dot areas are proportional to f/pdf.
-std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params,
-                               const std::vector<Vec3>& x) {
-  std::vector<float> radii;
-  if (!stage.integrand) return radii;
-  std::vector<double> weight(x.size());
-  double sum = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     double pdf = stage.warp->pdf(x[i], params);
     weight[i] = pdf > 0 ? stage.integrand->f(x[i]) / pdf : 0.0;
     sum += weight[i];
+    sum2 += weight[i] * weight[i];
   }
   double mean = sum > 0 ? sum / static_cast<double>(x.size()) : 1.0;
   for (double w : weight)
-    radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
-  return radii;
+    out.radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
+  if (x.empty()) return;
+  double n = static_cast<double>(x.size());
+  out.mean = sum / n;
+  out.variance = x.size() > 1 ? std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) : 0.0;
+}
+
+// True when the parameters are the same bits (a keyframed stage's memo must not take -0 for +0)
+bool SameBits(const WarpParams& a, const WarpParams& b) {
+  for (int i = 0; i < WarpParams::kMaxScalars; ++i)
+    if (std::bit_cast<std::uint64_t>(a.scalar(i)) != std::bit_cast<std::uint64_t>(b.scalar(i)))
+      return false;
+  for (int i = 0; i < WarpParams::kMaxVectors; ++i)
+    for (int c = 0; c < 3; ++c)
+      if (std::bit_cast<std::uint64_t>(a.vector(i)[c]) !=
+          std::bit_cast<std::uint64_t>(b.vector(i)[c]))
+        return false;
+  return true;
 }
 
 // A point's place in the back-to-front order: its depth as an unsigned key that orders as the
@@ -150,6 +154,13 @@ Composer::Composer(const StageCache& cache, int width, int height)
   for (int i = 0; i < points.size(); ++i)
     colors_.push_back(ColorOfUniforms(points.point(i)[0], points.point(i)[1]));
   charts_ = PrepareCharts(scene);
+  static std::atomic<std::uint64_t> composers{0};
+  serial_ = ++composers;
+  for (const Panel& panel : scene.panels) {
+    fixed_.emplace_back();
+    for (std::size_t k = 0; k < panel.stages.size(); ++k)
+      fixed_.back().push_back(std::make_unique<FixedPoints>());
+  }
   for (const Panel& panel : scene.panels) {
     PanelView view{Timeline(panel), {0.0}};
     if (panel.chart) {
@@ -237,6 +248,43 @@ PanelTime Composer::PanelTimeOf(int p, const TimelineState& state, double t) con
   return time;
 }
 
+const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params) const {
+  const Stage& stage = cache_->scene().panels[p].stages[k];
+  if (stage.tracks.empty()) {
+    FixedPoints& fixed = *fixed_[p][k];
+    std::call_once(fixed.once,
+                   [&] { PreparePoints(stage, params, cache_->samples(p, k), fixed.points); });
+    return fixed.points;
+  }
+  // A keyframed stage, for the parameters this thread drew it with last: frames go on showing the
+  // same ones while a stage moves in before its first key and holds after its last, and otherwise
+  // the buffers of the last frame are reused. Per thread, as frames are composed concurrently; the
+  // entries of another composer are dropped (a composer's serial is never reused, its address may
+  // be).
+  struct Live {
+    std::uint64_t composer;
+    int p, k;
+    WarpParams params;
+    std::vector<Vec3> samples;
+    StagePoints points;
+  };
+  thread_local std::vector<std::unique_ptr<Live>> live;
+  std::erase_if(live, [&](const auto& e) { return e->composer != serial_; });
+  auto it =
+      std::find_if(live.begin(), live.end(), [&](const auto& e) { return e->p == p && e->k == k; });
+  if (it == live.end()) {
+    live.push_back(std::make_unique<Live>(Live{serial_, p, k, params, {}, {}}));
+    it = live.end() - 1;
+  } else if (SameBits((*it)->params, params)) {
+    return (*it)->points;
+  }
+  Live& e = **it;
+  e.params = params;
+  SampleStage(stage, params, cache_->points(), e.samples);
+  PreparePoints(stage, params, e.samples, e.points);
+  return e.points;
+}
+
 void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const Scene& scene = cache_->scene();
   const Panel& panel = scene.panels[p];
@@ -293,31 +341,29 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list,
                    view.color_density);
 
-  // Points: samples of both stages (keyframed ones sampled now), morphed, projected, sorted
+  // Points: both stages' (keyframed ones for their parameters now), moved, projected, sorted
   const PointSet& points = cache_->points();
-  std::vector<Vec3> live_a, live_b;
-  auto samples = [&](int k, const Stage& stage, const WarpParams& params,
-                     std::vector<Vec3>& live) -> const std::vector<Vec3>& {
-    if (stage.tracks.empty()) return cache_->samples(p, k);
-    live = SampleStage(stage, params, points);
-    return live;
-  };
-  const std::vector<Vec3>& xa = samples(state.a, a, pa, live_a);
-  const std::vector<Vec3>& xb = state.a == state.b ? xa : samples(state.b, b, pb, live_b);
+  const StagePoints& sa = PointsOf(p, state.a, pa);
+  const StagePoints& sb = state.a == state.b ? sa : PointsOf(p, state.b, pb);
   int n = points.size();
   const CameraFrame frame = camera.Frame();
   // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
   // zeroes 400 kB to overwrite it
-  thread_local std::vector<Vec3> world;
+  thread_local std::vector<Vec3> moved;
   // Back to front: by depth, then by id; the keys sort without reaching into other arrays
   thread_local std::vector<DepthKey> order, sort_scratch;
-  world.resize(n), order.resize(n);
-  const Embedding embed_a(a, pa), embed_b(b, pb);
-  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
+  order.resize(n);
+  // Held, the points are where the stage puts them
+  const std::vector<Vec3>* world_of = &sa.world;
+  if (state.a != state.b) {
+    const StageMove move(b, pb, a.warp->domain(), b.warp->domain());
+    moved.resize(n);
+    for (int i = 0; i < n; ++i) moved[i] = move(sa.world[i], sb.world[i], state.s);
+    world_of = &moved;
+  }
+  const std::vector<Vec3>& world = *world_of;
   bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
-    Vec3 wa = embed_a(xa[i]);
-    world[i] = state.a == state.b ? wa : move(wa, embed_b(xb[i]), state.s);
     double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
@@ -332,8 +378,8 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
       view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
   // With an integrand, a dot's area is its Monte Carlo weight f/pdf relative to the mean
-  std::vector<float> size_a = WeightRadii(a, pa, xa),
-                     size_b = state.a == state.b ? size_a : WeightRadii(b, pb, xb);
+  const std::vector<float>& size_a = sa.radii;
+  const std::vector<float>& size_b = sb.radii;
   // Coloured by density: each stage's derived density, blended on the log scale during a move
   std::vector<double> live_da, live_db;
   auto densities = [&](int k, const Stage& stage, const WarpParams& params,
@@ -393,15 +439,13 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
                                    c, TextAnchor::Center, false});
   };
   // One label at a time: the old fades out over the first half of the move, the new fades in
-  auto estimate = [&](const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x,
-                      float alpha) {
+  auto estimate = [&](const Stage& stage, const StagePoints& e, float alpha) {
     if (!stage.integrand || alpha <= 0.004f) return;
-    Estimate e = EstimateOf(stage, params, x);
     Rgba c{0.80f, 0.84f, 0.90f, alpha};
     list.items.emplace_back(
         Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
-             fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(),
-                         e.mean, stage.integrand->integral, e.variance),
+             fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}",
+                         e.world.size(), e.mean, stage.integrand->integral, e.variance),
              kSmallText * px, c, TextAnchor::Center, false});
   };
   float alpha_a = static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0));
@@ -409,10 +453,10 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
       state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0));
   if (state.a != state.b) {
     label(a, alpha_a);
-    estimate(a, pa, xa, alpha_a);
+    estimate(a, sa, alpha_a);
   }
   label(b, alpha_b);
-  estimate(b, pb, xb, alpha_b);
+  estimate(b, sb, alpha_b);
 }
 
 std::vector<PanelTime> Composer::times(double t) const {

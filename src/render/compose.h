@@ -1,6 +1,9 @@
 #pragma once
 // Compose: a scene at time t (or one stage, still) becomes a DrawList. Points are interpolated
 // between stages keeping their identity, projected by the panel's camera and sorted back to front.
+#include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "anim/timeline.h"
@@ -21,6 +24,16 @@ struct PanelTime {
   double orbit = 0;    ///< seconds of orbit (OrbitTime)
   double chart_t = 0;  ///< seconds, for a chart panel
   friend bool operator==(const PanelTime&, const PanelTime&) = default;
+};
+
+/// What a stage's points are drawn with whatever the clock says, a function of the stage and its
+/// parameters alone: the samples embedded in the world, and with an integrand each one's radius
+/// factor (the square root of its weight f/pdf over the mean weight) and the Monte Carlo estimate
+/// of the integral.
+struct StagePoints {
+  std::vector<Vec3> world;
+  std::vector<float> radii;  ///< empty without an integrand
+  double mean = 0, variance = 0;
 };
 
 class Composer {
@@ -48,8 +61,16 @@ class Composer {
     double width, height;
     double title_y, label_y;
   };
+  /// A stage without keyframes shows the same points in every frame: worked out once.
+  struct FixedPoints {
+    std::once_flag once;
+    StagePoints points;
+  };
+  /// Stage k of panel p with these parameters (its fixed ones, unless it is keyframed).
+  const StagePoints& PointsOf(int p, int k, const WarpParams& params) const;
   Layout PanelLayout(int p) const;
-  Camera StageCamera(const Stage& stage, const View& view, const Layout& layout, double orbit_t) const;
+  Camera StageCamera(const Stage& stage, const View& view, const Layout& layout,
+                     double orbit_t) const;
   double OrbitTime(int p, double t) const;
   PanelTime PanelTimeOf(int p, const TimelineState& state, double t) const;
   void DrawPanel(int p, const PanelTime& time, DrawList& list) const;
@@ -60,6 +81,8 @@ class Composer {
   std::vector<PanelView> panels_;
   std::vector<ChartData> charts_;  ///< per panel; empty runs for stage panels
   std::vector<Rgba> colors_;       ///< each point's colour, by id
+  std::vector<std::vector<std::unique_ptr<FixedPoints>>> fixed_;  ///< per panel and stage
+  std::uint64_t serial_;  ///< this composer among all, for the per-thread keyframed points
 };
 
 /// Blends two cameras by s (elevation, azimuth, target and zoom alike).

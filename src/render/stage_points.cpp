@@ -11,7 +11,14 @@ namespace warpreel {
 
 std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params,
                               const PointSet& points) {
-  std::vector<Vec3> out(static_cast<std::size_t>(points.size()));
+  std::vector<Vec3> out;
+  SampleStage(stage, params, points, out);
+  return out;
+}
+
+void SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points,
+                 std::vector<Vec3>& out) {
+  out.resize(static_cast<std::size_t>(points.size()));
   const Warp& warp = *stage.warp;
   if (stage.precision == Precision::Float) {
     for (int i = 0; i < points.size(); ++i) {
@@ -26,7 +33,6 @@ std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params,
     for (int i = 0; i < points.size(); ++i)
       out[i] = warp.sample(std::span<const double>(points.point(i), 4), params);
   }
-  return out;
 }
 
 bool IsSpatial(Domain d) {

@@ -14,6 +14,9 @@ class LabelBook;
 
 /// The samples of one stage with the given parameters, in the warp's domain.
 std::vector<Vec3> SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points);
+/// The same into out, reusing its storage (a keyframed stage is sampled every frame).
+void SampleStage(const Stage& stage, const WarpParams& params, const PointSet& points,
+                 std::vector<Vec3>& out);
 
 /// The density the stage's map derives at every point (stats/jacobian.h), as a multiple of the
 /// uniform density of its domain (1/area of the disk, the triangle, 1/(2 pi) on the hemisphere;
