@@ -63,6 +63,13 @@ void PreparePoints(const Stage& stage, const WarpParams& params, const std::vect
   out.variance = x.size() > 1 ? std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) : 0.0;
 }
 
+// The points' RollTargets, for a stage they roll and press into
+void PrepareRollTargets(const Stage& stage, StagePoints& points) {
+  points.roll_targets.clear();
+  if (stage.move != Move::RollPress) return;
+  for (const Vec3& w : points.world) points.roll_targets.push_back(RollTargetOf(w));
+}
+
 // True when the parameters are the same bits (a keyframed stage's memo must not take -0 for +0)
 bool SameBits(const WarpParams& a, const WarpParams& b) {
   for (int i = 0; i < WarpParams::kMaxScalars; ++i)
@@ -248,12 +255,15 @@ PanelTime Composer::PanelTimeOf(int p, const TimelineState& state, double t) con
   return time;
 }
 
-const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params) const {
+const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
+                                      bool moving_in) const {
   const Stage& stage = cache_->scene().panels[p].stages[k];
   if (stage.tracks.empty()) {
     FixedPoints& fixed = *fixed_[p][k];
-    std::call_once(fixed.once,
-                   [&] { PreparePoints(stage, params, cache_->samples(p, k), fixed.points); });
+    std::call_once(fixed.once, [&] {
+      PreparePoints(stage, params, cache_->samples(p, k), fixed.points);
+      PrepareRollTargets(stage, fixed.points);
+    });
     return fixed.points;
   }
   // A keyframed stage, for the parameters this thread drew it with last: frames go on showing the
@@ -267,21 +277,26 @@ const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params) co
     WarpParams params;
     std::vector<Vec3> samples;
     StagePoints points;
+    bool rolls = false;  ///< points.roll_targets are these points'
   };
   thread_local std::vector<std::unique_ptr<Live>> live;
   std::erase_if(live, [&](const auto& e) { return e->composer != serial_; });
   auto it =
       std::find_if(live.begin(), live.end(), [&](const auto& e) { return e->p == p && e->k == k; });
-  if (it == live.end()) {
-    live.push_back(std::make_unique<Live>(Live{serial_, p, k, params, {}, {}}));
-    it = live.end() - 1;
-  } else if (SameBits((*it)->params, params)) {
-    return (*it)->points;
+  if (it == live.end() || !SameBits((*it)->params, params)) {
+    if (it == live.end()) it = live.insert(it, std::make_unique<Live>());
+    Live& e = **it;
+    e.composer = serial_, e.p = p, e.k = k, e.params = params, e.rolls = false;
+    SampleStage(stage, params, cache_->points(), e.samples);
+    PreparePoints(stage, params, e.samples, e.points);
   }
   Live& e = **it;
-  e.params = params;
-  SampleStage(stage, params, cache_->points(), e.samples);
-  PreparePoints(stage, params, e.samples, e.points);
+  // The targets' angles only for a move into the stage (a keyframed hold changes them every
+  // frame, and does not use them)
+  if (moving_in && !e.rolls) {
+    PrepareRollTargets(stage, e.points);
+    e.rolls = true;
+  }
   return e.points;
 }
 
@@ -343,8 +358,8 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
 
   // Points: both stages' (keyframed ones for their parameters now), moved, projected, sorted
   const PointSet& points = cache_->points();
-  const StagePoints& sa = PointsOf(p, state.a, pa);
-  const StagePoints& sb = state.a == state.b ? sa : PointsOf(p, state.b, pb);
+  const StagePoints& sa = PointsOf(p, state.a, pa, false);
+  const StagePoints& sb = state.a == state.b ? sa : PointsOf(p, state.b, pb, true);
   int n = points.size();
   const CameraFrame frame = camera.Frame();
   // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
@@ -358,7 +373,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   if (state.a != state.b) {
     const StageMove move(b, pb, a.warp->domain(), b.warp->domain());
     moved.resize(n);
-    for (int i = 0; i < n; ++i) moved[i] = move(sa.world[i], sb.world[i], state.s);
+    move(sa.world, sb.world, sb.roll_targets, state.s, moved);
     world_of = &moved;
   }
   const std::vector<Vec3>& world = *world_of;

@@ -10,6 +10,7 @@
 #include "render/camera.h"
 #include "render/chart.h"
 #include "render/drawlist.h"
+#include "render/move.h"
 #include "render/stage_points.h"
 
 namespace warpreel {
@@ -34,6 +35,8 @@ struct StagePoints {
   std::vector<Vec3> world;
   std::vector<float> radii;  ///< empty without an integrand
   double mean = 0, variance = 0;
+  /// RollTargetOf each world position, for a stage the points roll and press into (else empty)
+  std::vector<RollTarget> roll_targets;
 };
 
 class Composer {
@@ -66,8 +69,9 @@ class Composer {
     std::once_flag once;
     StagePoints points;
   };
-  /// Stage k of panel p with these parameters (its fixed ones, unless it is keyframed).
-  const StagePoints& PointsOf(int p, int k, const WarpParams& params) const;
+  /// Stage k of panel p with these parameters (its fixed ones, unless it is keyframed); with
+  /// roll_targets only when the points are moving into it.
+  const StagePoints& PointsOf(int p, int k, const WarpParams& params, bool moving_in) const;
   Layout PanelLayout(int p) const;
   Camera StageCamera(const Stage& stage, const View& view, const Layout& layout,
                      double orbit_t) const;

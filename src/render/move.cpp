@@ -36,10 +36,10 @@ double CentroidDepth(double a) {
   return OneMinusSinc(kappa * WidthAt(a) / 2) / kappa;
 }
 
-// A turn by angle about coordinate axis i (0 x, 1 y, 2 z), right-handed
-Vec3 TurnAbout(int i, double angle, const Vec3& v) {
+// A turn about coordinate axis i (0 x, 1 y, 2 z), right-handed, by the angle of cosine c and
+// sine s
+Vec3 TurnAbout(int i, double c, double s, const Vec3& v) {
   int j = (i + 1) % 3, k = (i + 2) % 3;
-  double c = std::cos(angle), s = std::sin(angle);
   Vec3 r = v;
   r[j] = v[j] * c - v[k] * s;
   r[k] = v[j] * s + v[k] * c;
@@ -59,14 +59,33 @@ RollPress::RollPress(Domain target, int phi_u, bool up)
   normal_sign_ = across_ == 1 ? 1.0 : -1.0;
 }
 
-// The turn that stands the curled sheet up, by a of the way: first a quarter turn about its
-// across direction, which takes its height direction to the height (up z), then about z, which
-// takes its across direction to -y, the direction of growing phi where the sheet's middle line
-// lands (phi = pi), and its normal to x (up) or -x
-Vec3 RollPress::Turn(const Vec3& v, double a) const {
+RollTarget RollTargetOf(const Vec3& wb) {
+  const double phi = std::atan2(wb.y, wb.x);
+  return {phi, std::cos(phi), std::sin(phi), std::hypot(wb.x, wb.y)};
+}
+
+RollPress::SheetAt RollPress::Curled(double a) const {
+  // The turn that stands the curled sheet up, by a of the way: first a quarter turn about its
+  // across direction, which takes its height direction to the height (up z), then about z, which
+  // takes its across direction to -y, the direction of growing phi where the sheet's middle line
+  // lands (phi = pi), and its normal to x (up) or -x
   const double quarter = Pi<double> / 2;
-  if (across_ == 1) return TurnAbout(2, 2 * quarter * a, TurnAbout(1, -up_ * quarter * a, v));
-  return TurnAbout(2, -quarter * a, TurnAbout(0, up_ * quarter * a, v));
+  const double first = across_ == 1 ? -up_ * quarter * a : up_ * quarter * a;
+  const double then = across_ == 1 ? 2 * quarter * a : -quarter * a;
+  return {a,
+          WidthAt(a),
+          CurvatureAt(a),
+          CentroidDepth(a),
+          std::cos(first),
+          std::sin(first),
+          std::cos(then),
+          std::sin(then)};
+}
+
+Vec3 RollPress::Turn(const Vec3& v, const SheetAt& sheet) const {
+  const int first_axis = across_ == 1 ? 1 : 0;
+  return TurnAbout(2, sheet.cos_then, sheet.sin_then,
+                   TurnAbout(first_axis, sheet.cos_first, sheet.sin_first, v));
 }
 
 // The move's s is already eased at both ends: each half eases only where it meets the other, so
@@ -99,39 +118,69 @@ Vec3 RollPress::Sheet(double h, double along, double out) const {
 
 Cylinder RollPress::cylinder(double a) const {
   // The centre of curvature lies 1/kappa out of the sheet from its middle line
-  double kappa = CurvatureAt(a);
+  const SheetAt sheet = Curled(a);
   Vec3 axis(0);
   axis[height_axis_] = 1;
-  return {Turn(Sheet(0, 0, 1 / kappa - CentroidDepth(a)), a), Turn(axis, a), 1 / kappa};
+  return {Turn(Sheet(0, 0, 1 / sheet.kappa - sheet.centroid_depth), sheet), Turn(axis, sheet),
+          1 / sheet.kappa};
 }
 
-Vec3 RollPress::Roll(const Vec3& wa, const Vec3& wb, double a) const {
+// phi is the target's, atan2(wb.y, wb.x)
+Vec3 RollPress::Roll(const SheetAt& sheet, const Vec3& wa, double phi) const {
   // Across the sheet: from the point's place across the square to its target's phi, taken on the
   // sheet's side of the seam at phi = 0, so a point near it moves a little rather than round the
   // cylinder
+  const double a = sheet.a, kappa = sheet.kappa;
   double t0 = (wa[across_] + 1) / 2;
-  double t1 = std::atan2(wb.y, wb.x) / kTurn;
+  double t1 = phi / kTurn;
   if (t1 < 0) t1 += 1;
   t1 += std::round(t0 - t1);
-  double kappa = CurvatureAt(a);
-  double w = WidthAt(a) * (Lerp(t0, t1, a) - 0.5);  // arc length from the middle line
-  double along = w * Sinc(kappa * w);               // sin(kappa w)/kappa
+  double w = sheet.width * (Lerp(t0, t1, a) - 0.5);  // arc length from the middle line
+  double along = w * Sinc(kappa * w);                // sin(kappa w)/kappa
   double half = Sinc(kappa * w / 2);
   double depth = kappa * w * w / 2 * half * half;          // (1 - cos(kappa w))/kappa
   double h = Lerp(wa[height_axis_], up_ * height(wa), a);  // up z, once turned
-  return Turn(Sheet(h, along, depth - CentroidDepth(a)), a);
+  return Turn(Sheet(h, along, depth - sheet.centroid_depth), sheet);
 }
+
+Vec3 RollPress::Press(double press, const Vec3& wa, const Vec3& wb,
+                      const RollTarget& target) const {
+  // Along the horizontal line through the cylinder's point at the target's phi, inward to the
+  // target's radius, and from the cylinder's height to the target's z (the same for uniform z)
+  double r = Lerp(1.0, target.radius, press), z = Lerp(height(wa), wb.z, press);
+  return {r * target.cos_phi, r * target.sin_phi, z};
+}
+
 Vec3 RollPress::operator()(const Vec3& wa, const Vec3& wb, double s) const {
   if (s <= 0) return wa;
   if (s >= 1) return wb;
   double press = PressOf(s);
-  if (press <= 0) return Roll(wa, wb, RollOf(s));
-  // Along the horizontal line through the cylinder's point at the target's phi, inward to the
-  // target's radius, and from the cylinder's height to the target's z (the same for uniform z)
-  double r1 = std::hypot(wb.x, wb.y);
-  double phi = std::atan2(wb.y, wb.x);
-  double r = Lerp(1.0, r1, press), z = Lerp(height(wa), wb.z, press);
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  if (press <= 0) return Roll(Curled(RollOf(s)), wa, std::atan2(wb.y, wb.x));
+  return Press(press, wa, wb, RollTargetOf(wb));
+}
+
+void RollPress::operator()(std::span<const Vec3> wa, std::span<const Vec3> wb,
+                           std::span<const RollTarget> targets, double s,
+                           std::span<Vec3> out) const {
+  const std::size_t n = out.size();
+  if (s <= 0 || s >= 1) {
+    std::copy_n((s <= 0 ? wa : wb).begin(), n, out.begin());
+    return;
+  }
+  double press = PressOf(s);
+  if (press <= 0) {
+    const SheetAt sheet = Curled(RollOf(s));
+    for (std::size_t i = 0; i < n; ++i) out[i] = Roll(sheet, wa[i], targets[i].phi);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) out[i] = Press(press, wa[i], wb[i], targets[i]);
+  }
+}
+
+void StageMove::operator()(std::span<const Vec3> wa, std::span<const Vec3> wb,
+                           std::span<const RollTarget> targets, double s,
+                           std::span<Vec3> out) const {
+  if (roll_ && targets.size() == out.size()) return (*roll_)(wa, wb, targets, s, out);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = (*this)(wa[i], wb[i], s);
 }
 
 StageMove::StageMove(const Stage& b, const WarpParams& pb, Domain world_a, Domain world_b)

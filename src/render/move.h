@@ -3,6 +3,7 @@
 // (along the sphere between spherical stages), or rolled and pressed from the square onto the
 // sphere, which is the uniform sphere's own proof.
 #include <optional>
+#include <span>
 
 #include "scene/scene.h"
 
@@ -27,6 +28,14 @@ struct Cylinder {
   double radius = 0;
 };
 
+/// What the roll and press takes of a point's place on its target whatever the move time: its
+/// phi, the cosine and sine of it, and its distance from the z axis. Worked out once per target
+/// stage rather than per frame.
+struct RollTarget {
+  double phi, cos_phi, sin_phi, radius;
+};
+RollTarget RollTargetOf(const Vec3& wb);
+
 /// The roll-and-press move from the square, drawn as [-1, 1]^2 with u1 across and u2 up, onto a
 /// hemisphere or sphere (Archimedes' hat box). The first half of the move rolls the sheet about
 /// the direction of the uniform that does not become phi into the unit cylinder (for the
@@ -44,6 +53,10 @@ class RollPress {
   RollPress(Domain target, int phi_u, bool up);
   /// The position of the point at wa on the square's world and wb on the target's at move time s.
   Vec3 operator()(const Vec3& wa, const Vec3& wb, double s) const;
+  /// The same for many points at one move time, with targets[i] = RollTargetOf(wb[i]): what
+  /// depends on s alone is worked out once, and the targets' angles are not worked out again.
+  void operator()(std::span<const Vec3> wa, std::span<const Vec3> wb,
+                  std::span<const RollTarget> targets, double s, std::span<Vec3> out) const;
 
   /// How far the roll has got at move time s (1 from s = 1/2), and the press (0 until 1/2).
   static double RollOf(double s);
@@ -54,9 +67,16 @@ class RollPress {
   double height(const Vec3& wa) const;
 
  private:
-  Vec3 Roll(const Vec3& wa, const Vec3& wb, double a) const;
+  /// The sheet at roll a: what every point's place on it takes of a.
+  struct SheetAt {
+    double a, width, kappa, centroid_depth;
+    double cos_first, sin_first, cos_then, sin_then;  ///< Turn's two turns
+  };
+  SheetAt Curled(double a) const;
+  Vec3 Roll(const SheetAt& sheet, const Vec3& wa, double phi) const;
+  Vec3 Press(double press, const Vec3& wa, const Vec3& wb, const RollTarget& target) const;
   Vec3 Sheet(double h, double along, double out) const;
-  Vec3 Turn(const Vec3& v, double a) const;
+  Vec3 Turn(const Vec3& v, const SheetAt& sheet) const;
   double z_low_, z_high_;
   double up_;           ///< +1 or -1
   int across_;          ///< the world axis across the square that becomes phi (x 0, y 1)
@@ -73,6 +93,12 @@ class StageMove {
   Vec3 operator()(const Vec3& wa, const Vec3& wb, double s) const {
     return roll_ ? (*roll_)(wa, wb, s) : Morph(a_, wa, b_, wb, s);
   }
+  /// True when the move is the roll and press, which takes RollTargets of its target's points.
+  bool rolls() const { return roll_.has_value(); }
+  /// The same for many points at one move time; targets as RollPress's, when the move rolls
+  /// (without them, each point's are worked out).
+  void operator()(std::span<const Vec3> wa, std::span<const Vec3> wb,
+                  std::span<const RollTarget> targets, double s, std::span<Vec3> out) const;
 
  private:
   Domain a_, b_;
