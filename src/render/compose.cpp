@@ -70,6 +70,12 @@ void PrepareRollTargets(const Stage& stage, StagePoints& points) {
   for (const Vec3& w : points.world) points.roll_targets.push_back(RollTargetOf(w));
 }
 
+// The log2 of the points' densities, for a view coloured by density
+void PrepareLogDensities(const std::vector<double>& densities, StagePoints& points) {
+  points.log_densities.clear();
+  for (double d : densities) points.log_densities.push_back(std::log2(d));
+}
+
 // True when the parameters are the same bits (a keyframed stage's memo must not take -0 for +0)
 bool SameBits(const WarpParams& a, const WarpParams& b) {
   for (int i = 0; i < WarpParams::kMaxScalars; ++i)
@@ -257,12 +263,15 @@ PanelTime Composer::PanelTimeOf(int p, const TimelineState& state, double t) con
 
 const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
                                       bool moving_in) const {
-  const Stage& stage = cache_->scene().panels[p].stages[k];
+  const Scene& scene = cache_->scene();
+  const Stage& stage = scene.panels[p].stages[k];
+  const bool by_density = (scene.panels[p].view ? *scene.panels[p].view : scene.view).color_density;
   if (stage.tracks.empty()) {
     FixedPoints& fixed = *fixed_[p][k];
     std::call_once(fixed.once, [&] {
       PreparePoints(stage, params, cache_->samples(p, k), fixed.points);
       PrepareRollTargets(stage, fixed.points);
+      if (by_density) PrepareLogDensities(cache_->densities(p, k), fixed.points);
     });
     return fixed.points;
   }
@@ -289,6 +298,8 @@ const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
     e.composer = serial_, e.p = p, e.k = k, e.params = params, e.rolls = false;
     SampleStage(stage, params, cache_->points(), e.samples);
     PreparePoints(stage, params, e.samples, e.points);
+    if (by_density)
+      PrepareLogDensities(RelativeDensities(stage, params, cache_->points()), e.points);
   }
   Live& e = **it;
   // The targets' angles only for a move into the stage (a keyframed hold changes them every
@@ -396,26 +407,16 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const std::vector<float>& size_a = sa.radii;
   const std::vector<float>& size_b = sb.radii;
   // Coloured by density: each stage's derived density, blended on the log scale during a move
-  std::vector<double> live_da, live_db;
-  auto densities = [&](int k, const Stage& stage, const WarpParams& params,
-                       std::vector<double>& live) -> const std::vector<double>& {
-    if (stage.tracks.empty()) return cache_->densities(p, k);
-    live = RelativeDensities(stage, params, points);
-    return live;
-  };
-  const std::vector<double>* da = nullptr;
-  const std::vector<double>* db = nullptr;
-  if (view.color_density) {
-    da = &densities(state.a, a, pa, live_da);
-    db = state.a == state.b ? da : &densities(state.b, b, pb, live_db);
+  const std::vector<double>& la = sa.log_densities;
+  const std::vector<double>& lb = sb.log_densities;
+  if (view.color_density)
     DrawDensityBar(layout.centre.x + layout.width / 2 - 70 * px, layout.centre.y, px, list);
-  }
   auto color = [&](int i) {
-    if (!da) return colors_[i];
-    double la = std::log2((*da)[i]), lb = std::log2((*db)[i]);
-    if (!std::isfinite(la)) la = lb;
-    if (!std::isfinite(lb)) lb = la;
-    return ColorOfDensity(std::exp2(Lerp(la, lb, state.s)));
+    if (!view.color_density) return colors_[i];
+    double from = la[i], to = lb[i];
+    if (!std::isfinite(from)) from = to;
+    if (!std::isfinite(to)) to = from;
+    return ColorOfDensity(std::exp2(Lerp(from, to, state.s)));
   };
   const Highlight& hl = scene.highlight;
   DotBatch dots, emphasised;

@@ -37,6 +37,8 @@ struct StagePoints {
   double mean = 0, variance = 0;
   /// RollTargetOf each world position, for a stage the points roll and press into (else empty)
   std::vector<RollTarget> roll_targets;
+  /// log2 of each point's RelativeDensities, for a view coloured by density (else empty)
+  std::vector<double> log_densities;
 };
 
 class Composer {
