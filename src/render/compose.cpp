@@ -363,9 +363,20 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   };
   if (!same_guides) add_guides(guides_a, static_cast<float>(1 - state.s));
   add_guides(guides_b, same_guides ? 1.0f : static_cast<float>(state.s));
-  if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
-    DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list,
-                   view.color_density);
+  if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2) {
+    if (a.tracks.empty() && b.tracks.empty()) {
+      FixedPoints& fixed = *fixed_[p][state.b];
+      const bool held = state.a == state.b;
+      WarpedGrid& grid = held ? fixed.hold_grid : fixed.move_grid;
+      std::call_once(held ? fixed.hold_grid_once : fixed.move_grid_once, [&] {
+        grid = PrepareWarpedGrid(a, pa, b, pb, view.grid_resolution, view.color_density);
+      });
+      DrawWarpedGrid(grid, a, pa, b, pb, state.s, camera, px, list);
+    } else {
+      DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list,
+                     view.color_density);
+    }
+  }
 
   // Points: both stages' (keyframed ones for their parameters now), moved, projected, sorted
   const PointSet& points = cache_->points();

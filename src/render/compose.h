@@ -11,6 +11,7 @@
 #include "render/chart.h"
 #include "render/drawlist.h"
 #include "render/move.h"
+#include "render/outlines.h"
 #include "render/stage_points.h"
 
 namespace warpreel {
@@ -66,10 +67,12 @@ class Composer {
     double width, height;
     double title_y, label_y;
   };
-  /// A stage without keyframes shows the same points in every frame: worked out once.
+  /// A stage without keyframes shows the same points in every frame, and a view with grid lines
+  /// the same grid held on it and moving into it from a stage without keyframes: worked out once.
   struct FixedPoints {
-    std::once_flag once;
+    std::once_flag once, hold_grid_once, move_grid_once;
     StagePoints points;
+    WarpedGrid hold_grid, move_grid;
   };
   /// Stage k of panel p with these parameters (its fixed ones, unless it is keyframed); with
   /// roll_targets only when the points are moving into it.

@@ -118,30 +118,78 @@ void DrawDomainOutline(const Stage& stage, const WarpParams& params, const Camer
   }
 }
 
-void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const WarpParams& pb,
-                    double s, int resolution, const Camera& camera, float px, DrawList& list,
-                    bool shade) {
-  constexpr int kSteps = 96;
-  constexpr double kEdge = 1e-3;  // keeps unbounded warps finite at u = 0 and 1
-  Rgba color = Faded(kGuide, 0.30f);
+namespace {
+
+constexpr int kGridSteps = 96;     // points along each line
+constexpr int kCellEdgeSteps = 6;  // points along each edge of a shaded cell
+constexpr double kEdge = 1e-3;     // keeps unbounded warps finite at u = 0 and 1
+
+}  // namespace
+
+WarpedGrid PrepareWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b,
+                             const WarpParams& pb, int resolution, bool shade) {
+  WarpedGrid grid;
+  grid.resolution = resolution;
+  grid.shade = shade;
   const Embedding embed_a(a, pa), embed_b(b, pb);
-  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
+  auto add = [&](const double(&u)[4], std::vector<Vec3>& in_a, std::vector<Vec3>& in_b) {
+    in_a.push_back(embed_a(a.warp->sample(std::span<const double>(u, 4), pa)));
+    in_b.push_back(embed_b(b.warp->sample(std::span<const double>(u, 4), pb)));
+  };
   if (shade) {
     // Each cell's density at its centre in both stages, relative to uniform on each domain
     const int n = resolution;
-    std::vector<double> da(static_cast<std::size_t>(n) * n), db(da.size());
+    grid.density_a.resize(static_cast<std::size_t>(n) * n), grid.density_b.resize(n * n);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         double u[4] = {(i + 0.5) / n, (j + 0.5) / n, 0.5, 0.5};
-        da[j * n + i] = DensityFromMap(*a.warp, pa, {u, 4}).density;
-        db[j * n + i] = DensityFromMap(*b.warp, pb, {u, 4}).density;
+        grid.density_a[j * n + i] = DensityFromMap(*a.warp, pa, {u, 4}).density;
+        grid.density_b[j * n + i] = DensityFromMap(*b.warp, pb, {u, 4}).density;
       }
-    ToRelative(a, pa, da), ToRelative(b, pb, db);
-    const CameraFrame frame = camera.Frame();
-    constexpr int kEdgeSteps = 6;
+    ToRelative(a, pa, grid.density_a), ToRelative(b, pb, grid.density_b);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        double la = std::log2(da[j * n + i]), lb = std::log2(db[j * n + i]);
+        // Round the cell's four edges, each bent by the map
+        const double c0[2] = {double(i) / n, double(j) / n},
+                     c1[2] = {double(i + 1) / n, double(j + 1) / n};
+        const double corners[5][2] = {
+            {c0[0], c0[1]}, {c1[0], c0[1]}, {c1[0], c1[1]}, {c0[0], c1[1]}, {c0[0], c0[1]}};
+        for (int e = 0; e < 4; ++e)
+          for (int k = 0; k < kCellEdgeSteps; ++k) {
+            double t = double(k) / kCellEdgeSteps;
+            double u[4] = {std::clamp(corners[e][0] + (corners[e + 1][0] - corners[e][0]) * t,
+                                      kEdge, 1 - kEdge),
+                           std::clamp(corners[e][1] + (corners[e + 1][1] - corners[e][1]) * t,
+                                      kEdge, 1 - kEdge),
+                           0.5, 0.5};
+            add(u, grid.cells_a, grid.cells_b);
+          }
+      }
+  }
+  for (int axis = 0; axis < 2; ++axis)
+    for (int j = 0; j <= resolution; ++j)
+      for (int i = 0; i <= kGridSteps; ++i) {
+        double fixed = std::clamp(static_cast<double>(j) / resolution, kEdge, 1 - kEdge);
+        double moving = std::clamp(static_cast<double>(i) / kGridSteps, kEdge, 1 - kEdge);
+        double u[4] = {axis == 0 ? fixed : moving, axis == 0 ? moving : fixed, 0.5, 0.5};
+        add(u, grid.lines_a, grid.lines_b);
+      }
+  return grid;
+}
+
+void DrawWarpedGrid(const WarpedGrid& grid, const Stage& a, const WarpParams& pa, const Stage& b,
+                    const WarpParams& pb, double s, const Camera& camera, float px,
+                    DrawList& list) {
+  Rgba color = Faded(kGuide, 0.30f);
+  const Embedding embed_a(a, pa), embed_b(b, pb);
+  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
+  if (grid.shade) {
+    const int n = grid.resolution;
+    const CameraFrame frame = camera.Frame();
+    constexpr int kPoints = 4 * kCellEdgeSteps;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        double la = std::log2(grid.density_a[j * n + i]), lb = std::log2(grid.density_b[j * n + i]);
         if (!std::isfinite(la)) la = lb;
         if (!std::isfinite(lb)) lb = la;
         if (!std::isfinite(la)) continue;
@@ -149,39 +197,26 @@ void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const 
         cell.width = 0;
         cell.closed = true;
         cell.fill = Faded(ColorOfDensity(std::exp2(la + (lb - la) * s)), 0.45f);
-        // Round the cell's four edges, each bent by the map
-        const double c0[2] = {double(i) / n, double(j) / n},
-                     c1[2] = {double(i + 1) / n, double(j + 1) / n};
-        const double corners[5][2] = {
-            {c0[0], c0[1]}, {c1[0], c0[1]}, {c1[0], c1[1]}, {c0[0], c1[1]}, {c0[0], c0[1]}};
-        for (int e = 0; e < 4; ++e)
-          for (int k = 0; k < kEdgeSteps; ++k) {
-            double t = double(k) / kEdgeSteps;
-            double u[4] = {std::clamp(corners[e][0] + (corners[e + 1][0] - corners[e][0]) * t,
-                                      kEdge, 1 - kEdge),
-                           std::clamp(corners[e][1] + (corners[e + 1][1] - corners[e][1]) * t,
-                                      kEdge, 1 - kEdge),
-                           0.5, 0.5};
-            Vec3 wa = embed_a(a.warp->sample(std::span<const double>(u, 4), pa));
-            Vec3 wb = embed_b(b.warp->sample(std::span<const double>(u, 4), pb));
-            cell.points.push_back(Vec2f(frame.Project(move(wa, wb, s))));
-          }
+        const std::size_t first = static_cast<std::size_t>(j * n + i) * kPoints;
+        for (std::size_t k = first; k < first + kPoints; ++k)
+          cell.points.push_back(Vec2f(frame.Project(move(grid.cells_a[k], grid.cells_b[k], s))));
         list.items.emplace_back(std::move(cell));
       }
   }
-  for (int axis = 0; axis < 2; ++axis)
-    for (int j = 0; j <= resolution; ++j) {
-      std::vector<Vec3> world;
-      for (int i = 0; i <= kSteps; ++i) {
-        double fixed = std::clamp(static_cast<double>(j) / resolution, kEdge, 1 - kEdge);
-        double moving = std::clamp(static_cast<double>(i) / kSteps, kEdge, 1 - kEdge);
-        double u[4] = {axis == 0 ? fixed : moving, axis == 0 ? moving : fixed, 0.5, 0.5};
-        Vec3 wa = embed_a(a.warp->sample(std::span<const double>(u, 4), pa));
-        Vec3 wb = embed_b(b.warp->sample(std::span<const double>(u, 4), pb));
-        world.push_back(move(wa, wb, s));
-      }
-      AddPath(world, camera, color, 1.0f * px, false, list);
-    }
+  std::vector<Vec3> world;
+  for (std::size_t line = 0; line < grid.lines_a.size(); line += kGridSteps + 1) {
+    world.clear();
+    for (std::size_t k = line; k < line + kGridSteps + 1; ++k)
+      world.push_back(move(grid.lines_a[k], grid.lines_b[k], s));
+    AddPath(world, camera, color, 1.0f * px, false, list);
+  }
+}
+
+void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const WarpParams& pb,
+                    double s, int resolution, const Camera& camera, float px, DrawList& list,
+                    bool shade) {
+  DrawWarpedGrid(PrepareWarpedGrid(a, pa, b, pb, resolution, shade), a, pa, b, pb, s, camera, px,
+                 list);
 }
 
 }  // namespace warpreel

@@ -18,4 +18,20 @@ void DrawWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b, const 
                     double s, int resolution, const Camera& camera, float px, DrawList& list,
                     bool shade = false);
 
+/// What DrawWarpedGrid takes of its two stages whatever s and the camera: the points of its lines
+/// and of its cells' edges in both stages' worlds, and its cells' relative densities. The same in
+/// every frame between two stages without keyframes.
+struct WarpedGrid {
+  int resolution = 0;
+  bool shade = false;
+  std::vector<Vec3> lines_a, lines_b;        ///< line after line, u1 fixed then u2
+  std::vector<Vec3> cells_a, cells_b;        ///< round each cell's edges, cell after cell
+  std::vector<double> density_a, density_b;  ///< per cell, with shade
+};
+WarpedGrid PrepareWarpedGrid(const Stage& a, const WarpParams& pa, const Stage& b,
+                             const WarpParams& pb, int resolution, bool shade);
+/// DrawWarpedGrid from the grid of a and b prepared.
+void DrawWarpedGrid(const WarpedGrid& grid, const Stage& a, const WarpParams& pa, const Stage& b,
+                    const WarpParams& pb, double s, const Camera& camera, float px, DrawList& list);
+
 }  // namespace warpreel
