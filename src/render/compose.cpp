@@ -1,9 +1,14 @@
 #include "render/compose.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include <fmt/format.h>
@@ -28,44 +33,96 @@ WarpParams StageParams(const Stage& stage, double t) {
   return stage.tracks.empty() ? stage.params : ParamsAt(stage, t);
 }
 
-struct Estimate {
-  double mean = 0, variance = 0;
-};
-
-// The Monte Carlo estimate of the stage's integrand from its samples: the mean of f/pdf and the
-// sample variance of one term (the estimator's variance is that over N).
-Estimate EstimateOf(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x) {
-  Estimate e;
-  if (x.empty()) return e;
+// The world positions of the samples x of a stage with params, and with an integrand each one's
+// Monte Carlo weight f/pdf as a radius factor sqrt(weight / mean weight), so dot areas are
+// proportional to f/pdf, and the estimate: the mean of f/pdf and the sample variance of one term
+// (the estimator's variance is that over N).
+void PreparePoints(const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x,
+                   StagePoints& out) {
+  const Embedding embed(stage, params);
+  out.world.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) out.world[i] = embed(x[i]);
+  out.radii.clear();
+  out.mean = out.variance = 0;
+  if (!stage.integrand) return;
+  thread_local std::vector<double> weight;
+  weight.resize(x.size());
   double sum = 0, sum2 = 0;
-  for (const Vec3& w : x) {
-    double pdf = stage.warp->pdf(w, params);
-    double weight = pdf > 0 ? stage.integrand->f(w) / pdf : 0.0;
-    sum += weight;
-    sum2 += weight * weight;
-  }
-  double n = static_cast<double>(x.size());
-  e.mean = sum / n;
-  e.variance = x.size() > 1 ? std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) : 0.0;
-  return e;
-}
-
-// Radius factors sqrt(weight / mean weight), so dot areas are proportional to f/pdf.
-std::vector<float> WeightRadii(const Stage& stage, const WarpParams& params,
-                               const std::vector<Vec3>& x) {
-  std::vector<float> radii;
-  if (!stage.integrand) return radii;
-  std::vector<double> weight(x.size());
-  double sum = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     double pdf = stage.warp->pdf(x[i], params);
     weight[i] = pdf > 0 ? stage.integrand->f(x[i]) / pdf : 0.0;
     sum += weight[i];
+    sum2 += weight[i] * weight[i];
   }
   double mean = sum > 0 ? sum / static_cast<double>(x.size()) : 1.0;
   for (double w : weight)
-    radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
-  return radii;
+    out.radii.push_back(static_cast<float>(std::clamp(std::sqrt(w / mean), 0.15, 2.5)));
+  if (x.empty()) return;
+  double n = static_cast<double>(x.size());
+  out.mean = sum / n;
+  out.variance = x.size() > 1 ? std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) : 0.0;
+}
+
+// The points' RollTargets, for a stage they roll and press into
+void PrepareRollTargets(const Stage& stage, StagePoints& points) {
+  points.roll_targets.clear();
+  if (stage.move != Move::RollPress) return;
+  for (const Vec3& w : points.world) points.roll_targets.push_back(RollTargetOf(w));
+}
+
+// The log2 of the points' densities, for a view coloured by density
+void PrepareLogDensities(const std::vector<double>& densities, StagePoints& points) {
+  points.log_densities.clear();
+  for (double d : densities) points.log_densities.push_back(std::log2(d));
+}
+
+// True when the parameters are the same bits (a keyframed stage's memo must not take -0 for +0)
+bool SameBits(const WarpParams& a, const WarpParams& b) {
+  for (int i = 0; i < WarpParams::kMaxScalars; ++i)
+    if (std::bit_cast<std::uint64_t>(a.scalar(i)) != std::bit_cast<std::uint64_t>(b.scalar(i)))
+      return false;
+  for (int i = 0; i < WarpParams::kMaxVectors; ++i)
+    for (int c = 0; c < 3; ++c)
+      if (std::bit_cast<std::uint64_t>(a.vector(i)[c]) !=
+          std::bit_cast<std::uint64_t>(b.vector(i)[c]))
+        return false;
+  return true;
+}
+
+// A point's place in the back-to-front order: its depth as an unsigned key that orders as the
+// depths do (-0 as +0, which compares equal to it; NaN is mapped to -inf before), and its id.
+struct DepthKey {
+  std::uint64_t key;
+  int id;
+};
+
+std::uint64_t KeyOfDepth(double depth) {
+  if (depth == 0) depth = 0;
+  const auto bits = std::bit_cast<std::uint64_t>(depth);
+  constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
+  return bits & kSign ? ~bits : bits | kSign;
+}
+
+// Sorts keys listed by ascending id by key, then id: a stable LSD radix sort keeps equal keys in
+// id order, so the order is the one std::sort of the (depth, id) pairs gives, in a few linear
+// passes instead of n log n comparisons. scratch is the passes' other buffer.
+void SortByDepth(std::vector<DepthKey>& keys, std::vector<DepthKey>& scratch) {
+  constexpr int kBits = 11, kPasses = (64 + kBits - 1) / kBits, kBins = 1 << kBits;
+  constexpr std::uint64_t kMask = kBins - 1;
+  std::array<std::array<std::uint32_t, kBins>, kPasses> count{};
+  for (const DepthKey& k : keys)
+    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k.key >> (pass * kBits)) & kMask];
+  scratch.resize(keys.size());
+  for (int pass = 0; pass < kPasses; ++pass) {
+    const int shift = pass * kBits;
+    std::array<std::uint32_t, kBins>& bins = count[pass];
+    // A digit every key shares leaves the order as it is (the top digits of nearby depths)
+    if (bins[(keys[0].key >> shift) & kMask] == keys.size()) continue;
+    std::uint32_t start = 0;
+    for (std::uint32_t& bin : bins) start += std::exchange(bin, start);
+    for (const DepthKey& k : keys) scratch[bins[(k.key >> shift) & kMask]++] = k;
+    keys.swap(scratch);
+  }
 }
 
 /// The colour scale of ColorOfDensity, upright, centred on (x, y): density relative to uniform.
@@ -110,6 +167,13 @@ Composer::Composer(const StageCache& cache, int width, int height)
   for (int i = 0; i < points.size(); ++i)
     colors_.push_back(ColorOfUniforms(points.point(i)[0], points.point(i)[1]));
   charts_ = PrepareCharts(scene);
+  static std::atomic<std::uint64_t> composers{0};
+  serial_ = ++composers;
+  for (const Panel& panel : scene.panels) {
+    fixed_.emplace_back();
+    for (std::size_t k = 0; k < panel.stages.size(); ++k)
+      fixed_.back().push_back(std::make_unique<FixedPoints>());
+  }
   for (const Panel& panel : scene.panels) {
     PanelView view{Timeline(panel), {0.0}};
     if (panel.chart) {
@@ -197,6 +261,56 @@ PanelTime Composer::PanelTimeOf(int p, const TimelineState& state, double t) con
   return time;
 }
 
+const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
+                                      bool moving_in) const {
+  const Scene& scene = cache_->scene();
+  const Stage& stage = scene.panels[p].stages[k];
+  const bool by_density = (scene.panels[p].view ? *scene.panels[p].view : scene.view).color_density;
+  if (stage.tracks.empty()) {
+    FixedPoints& fixed = *fixed_[p][k];
+    std::call_once(fixed.once, [&] {
+      PreparePoints(stage, params, cache_->samples(p, k), fixed.points);
+      PrepareRollTargets(stage, fixed.points);
+      if (by_density) PrepareLogDensities(cache_->densities(p, k), fixed.points);
+    });
+    return fixed.points;
+  }
+  // A keyframed stage, for the parameters this thread drew it with last: frames go on showing the
+  // same ones while a stage moves in before its first key and holds after its last, and otherwise
+  // the buffers of the last frame are reused. Per thread, as frames are composed concurrently; the
+  // entries of another composer are dropped (a composer's serial is never reused, its address may
+  // be).
+  struct Live {
+    std::uint64_t composer;
+    int p, k;
+    WarpParams params;
+    std::vector<Vec3> samples;
+    StagePoints points;
+    bool rolls = false;  ///< points.roll_targets are these points'
+  };
+  thread_local std::vector<std::unique_ptr<Live>> live;
+  std::erase_if(live, [&](const auto& e) { return e->composer != serial_; });
+  auto it =
+      std::find_if(live.begin(), live.end(), [&](const auto& e) { return e->p == p && e->k == k; });
+  if (it == live.end() || !SameBits((*it)->params, params)) {
+    if (it == live.end()) it = live.insert(it, std::make_unique<Live>());
+    Live& e = **it;
+    e.composer = serial_, e.p = p, e.k = k, e.params = params, e.rolls = false;
+    SampleStage(stage, params, cache_->points(), e.samples);
+    PreparePoints(stage, params, e.samples, e.points);
+    if (by_density)
+      PrepareLogDensities(RelativeDensities(stage, params, cache_->points()), e.points);
+  }
+  Live& e = **it;
+  // The targets' angles only for a move into the stage (a keyframed hold changes them every
+  // frame, and does not use them)
+  if (moving_in && !e.rolls) {
+    PrepareRollTargets(stage, e.points);
+    e.rolls = true;
+  }
+  return e.points;
+}
+
 void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const Scene& scene = cache_->scene();
   const Panel& panel = scene.panels[p];
@@ -249,71 +363,71 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   };
   if (!same_guides) add_guides(guides_a, static_cast<float>(1 - state.s));
   add_guides(guides_b, same_guides ? 1.0f : static_cast<float>(state.s));
-  if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2)
-    DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list,
-                   view.color_density);
+  if (view.grid_lines && a.warp->dimension() <= 2 && b.warp->dimension() <= 2) {
+    if (a.tracks.empty() && b.tracks.empty()) {
+      FixedPoints& fixed = *fixed_[p][state.b];
+      const bool held = state.a == state.b;
+      WarpedGrid& grid = held ? fixed.hold_grid : fixed.move_grid;
+      std::call_once(held ? fixed.hold_grid_once : fixed.move_grid_once, [&] {
+        grid = PrepareWarpedGrid(a, pa, b, pb, view.grid_resolution, view.color_density);
+      });
+      DrawWarpedGrid(grid, a, pa, b, pb, state.s, camera, px, list);
+    } else {
+      DrawWarpedGrid(a, pa, b, pb, state.s, view.grid_resolution, camera, px, list,
+                     view.color_density);
+    }
+  }
 
-  // Points: samples of both stages (keyframed ones sampled now), morphed, projected, sorted
+  // Points: both stages' (keyframed ones for their parameters now), moved, projected, sorted
   const PointSet& points = cache_->points();
-  std::vector<Vec3> live_a, live_b;
-  auto samples = [&](int k, const Stage& stage, const WarpParams& params,
-                     std::vector<Vec3>& live) -> const std::vector<Vec3>& {
-    if (stage.tracks.empty()) return cache_->samples(p, k);
-    live = SampleStage(stage, params, points);
-    return live;
-  };
-  const std::vector<Vec3>& xa = samples(state.a, a, pa, live_a);
-  const std::vector<Vec3>& xb = state.a == state.b ? xa : samples(state.b, b, pb, live_b);
+  const StagePoints& sa = PointsOf(p, state.a, pa, false);
+  const StagePoints& sb = state.a == state.b ? sa : PointsOf(p, state.b, pb, true);
   int n = points.size();
   const CameraFrame frame = camera.Frame();
   // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
   // zeroes 400 kB to overwrite it
-  thread_local std::vector<Vec3> world;
-  // Back to front: by depth, then by id; the pairs sort without reaching into other arrays
-  thread_local std::vector<std::pair<double, int>> order;
-  world.resize(n), order.resize(n);
-  const Embedding embed_a(a, pa), embed_b(b, pb);
-  const StageMove move(b, pb, embed_a.domain(), embed_b.domain());
-  bool sorted = true;  // as the ids ascend, the pairs are sorted when the depths do not descend
+  thread_local std::vector<Vec3> moved;
+  // Back to front: by depth, then by id; the keys sort without reaching into other arrays
+  thread_local std::vector<DepthKey> order, sort_scratch;
+  order.resize(n);
+  // Held, the points are where the stage puts them
+  const std::vector<Vec3>* world_of = &sa.world;
+  if (state.a != state.b) {
+    const StageMove move(b, pb, a.warp->domain(), b.warp->domain());
+    moved.resize(n);
+    move(sa.world, sb.world, sb.roll_targets, state.s, moved);
+    world_of = &moved;
+  }
+  const std::vector<Vec3>& world = *world_of;
+  bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
-    Vec3 wa = embed_a(xa[i]);
-    world[i] = state.a == state.b ? wa : move(wa, embed_b(xb[i]), state.s);
     double depth = frame.Depth(world[i]);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
-    sorted = sorted && !(i > 0 && depth < order[i - 1].first);
-    order[i] = {depth, i};
+    const std::uint64_t key = KeyOfDepth(depth);
+    sorted = sorted && !(i > 0 && key < order[i - 1].key);
+    order[i] = {key, i};
   }
   // Planar stages seen from above have one depth: the id order is already sorted
-  if (!sorted) std::sort(order.begin(), order.end());
+  if (!sorted) SortByDepth(order, sort_scratch);
 
   double base =
       view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
   // With an integrand, a dot's area is its Monte Carlo weight f/pdf relative to the mean
-  std::vector<float> size_a = WeightRadii(a, pa, xa),
-                     size_b = state.a == state.b ? size_a : WeightRadii(b, pb, xb);
+  const std::vector<float>& size_a = sa.radii;
+  const std::vector<float>& size_b = sb.radii;
   // Coloured by density: each stage's derived density, blended on the log scale during a move
-  std::vector<double> live_da, live_db;
-  auto densities = [&](int k, const Stage& stage, const WarpParams& params,
-                       std::vector<double>& live) -> const std::vector<double>& {
-    if (stage.tracks.empty()) return cache_->densities(p, k);
-    live = RelativeDensities(stage, params, points);
-    return live;
-  };
-  const std::vector<double>* da = nullptr;
-  const std::vector<double>* db = nullptr;
-  if (view.color_density) {
-    da = &densities(state.a, a, pa, live_da);
-    db = state.a == state.b ? da : &densities(state.b, b, pb, live_db);
+  const std::vector<double>& la = sa.log_densities;
+  const std::vector<double>& lb = sb.log_densities;
+  if (view.color_density)
     DrawDensityBar(layout.centre.x + layout.width / 2 - 70 * px, layout.centre.y, px, list);
-  }
   auto color = [&](int i) {
-    if (!da) return colors_[i];
-    double la = std::log2((*da)[i]), lb = std::log2((*db)[i]);
-    if (!std::isfinite(la)) la = lb;
-    if (!std::isfinite(lb)) lb = la;
-    return ColorOfDensity(std::exp2(Lerp(la, lb, state.s)));
+    if (!view.color_density) return colors_[i];
+    double from = la[i], to = lb[i];
+    if (!std::isfinite(from)) from = to;
+    if (!std::isfinite(to)) to = from;
+    return ColorOfDensity(std::exp2(Lerp(from, to, state.s)));
   };
   const Highlight& hl = scene.highlight;
   DotBatch dots, emphasised;
@@ -322,7 +436,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   emphasised.outline_color = {1, 1, 1, 0.95f};
   dots.dots.reserve(n);
   for (const auto& entry : order) {
-    const int i = entry.second;
+    const int i = entry.id;
     if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z))
       continue;
     float scale = static_cast<float>(
@@ -352,15 +466,13 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
                                    c, TextAnchor::Center, false});
   };
   // One label at a time: the old fades out over the first half of the move, the new fades in
-  auto estimate = [&](const Stage& stage, const WarpParams& params, const std::vector<Vec3>& x,
-                      float alpha) {
+  auto estimate = [&](const Stage& stage, const StagePoints& e, float alpha) {
     if (!stage.integrand || alpha <= 0.004f) return;
-    Estimate e = EstimateOf(stage, params, x);
     Rgba c{0.80f, 0.84f, 0.90f, alpha};
     list.items.emplace_back(
         Text{Vec2f(layout.centre.x, layout.label_y - label_size * 1.5f),
-             fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}", x.size(),
-                         e.mean, stage.integrand->integral, e.variance),
+             fmt::format("N = {}   ⟨L_o⟩ = {:.4f}   exact {:.4f}   Var[f/pdf] = {:.4f}",
+                         e.world.size(), e.mean, stage.integrand->integral, e.variance),
              kSmallText * px, c, TextAnchor::Center, false});
   };
   float alpha_a = static_cast<float>(std::clamp(1 - 2 * state.s, 0.0, 1.0));
@@ -368,10 +480,10 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
       state.a == state.b ? 1.0f : static_cast<float>(std::clamp(2 * state.s - 1, 0.0, 1.0));
   if (state.a != state.b) {
     label(a, alpha_a);
-    estimate(a, pa, xa, alpha_a);
+    estimate(a, sa, alpha_a);
   }
   label(b, alpha_b);
-  estimate(b, pb, xb, alpha_b);
+  estimate(b, sb, alpha_b);
 }
 
 std::vector<PanelTime> Composer::times(double t) const {

@@ -1,12 +1,17 @@
 #pragma once
 // Compose: a scene at time t (or one stage, still) becomes a DrawList. Points are interpolated
 // between stages keeping their identity, projected by the panel's camera and sorted back to front.
+#include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "anim/timeline.h"
 #include "render/camera.h"
 #include "render/chart.h"
 #include "render/drawlist.h"
+#include "render/move.h"
+#include "render/outlines.h"
 #include "render/stage_points.h"
 
 namespace warpreel {
@@ -21,6 +26,20 @@ struct PanelTime {
   double orbit = 0;    ///< seconds of orbit (OrbitTime)
   double chart_t = 0;  ///< seconds, for a chart panel
   friend bool operator==(const PanelTime&, const PanelTime&) = default;
+};
+
+/// What a stage's points are drawn with whatever the clock says, a function of the stage and its
+/// parameters alone: the samples embedded in the world, and with an integrand each one's radius
+/// factor (the square root of its weight f/pdf over the mean weight) and the Monte Carlo estimate
+/// of the integral.
+struct StagePoints {
+  std::vector<Vec3> world;
+  std::vector<float> radii;  ///< empty without an integrand
+  double mean = 0, variance = 0;
+  /// RollTargetOf each world position, for a stage the points roll and press into (else empty)
+  std::vector<RollTarget> roll_targets;
+  /// log2 of each point's RelativeDensities, for a view coloured by density (else empty)
+  std::vector<double> log_densities;
 };
 
 class Composer {
@@ -48,6 +67,16 @@ class Composer {
     double width, height;
     double title_y, label_y;
   };
+  /// A stage without keyframes shows the same points in every frame, and a view with grid lines
+  /// the same grid held on it and moving into it from a stage without keyframes: worked out once.
+  struct FixedPoints {
+    std::once_flag once, hold_grid_once, move_grid_once;
+    StagePoints points;
+    WarpedGrid hold_grid, move_grid;
+  };
+  /// Stage k of panel p with these parameters (its fixed ones, unless it is keyframed); with
+  /// roll_targets only when the points are moving into it.
+  const StagePoints& PointsOf(int p, int k, const WarpParams& params, bool moving_in) const;
   Layout PanelLayout(int p) const;
   Camera StageCamera(const Stage& stage, const View& view, const Layout& layout,
                      double orbit_t) const;
@@ -61,6 +90,8 @@ class Composer {
   std::vector<PanelView> panels_;
   std::vector<ChartData> charts_;  ///< per panel; empty runs for stage panels
   std::vector<Rgba> colors_;       ///< each point's colour, by id
+  std::vector<std::vector<std::unique_ptr<FixedPoints>>> fixed_;  ///< per panel and stage
+  std::uint64_t serial_;  ///< this composer among all, for the per-thread keyframed points
 };
 
 /// Blends two cameras by s (elevation, azimuth, target and zoom alike).
