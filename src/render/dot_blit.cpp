@@ -167,11 +167,15 @@ WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::u
   const bool half = s.pitch % 8 != 0;
   // A step of 32 bytes, or the row's last 16 through widen16: the sprite's planes are read no
   // further than the row's pitch (the last row's end is the end of the plane)
+  // (the planes' addresses in locals: the stores to the image could alias the vectors'
+  // members, so the compiler would load them again for every step)
+  const std::uint8_t *cover = s.fill.data(), *rim_add = s.rim_add.data(),
+                     *rim_keep = s.rim_keep.data();
   const auto blend = [&](std::uint8_t* d, std::size_t at, auto widen) WARPREEL_AVX512 {
-    __m512i px = v::Over<kOpaque>(widen(d), widen(s.fill.data() + at), fill);
+    __m512i px = v::Over<kOpaque>(widen(d), widen(cover + at), fill);
     if (has_ring)  // the rim from the sprite's tables, as the AVX2 loop blends it
-      px = _mm512_add_epi16(widen(s.rim_add.data() + at),
-                            v::Div255(_mm512_mullo_epi16(px, widen(s.rim_keep.data() + at))));
+      px = _mm512_add_epi16(widen(rim_add + at),
+                            v::Div255(_mm512_mullo_epi16(px, widen(rim_keep + at))));
     return _mm512_maskz_cvtepi16_epi8(~__mmask32(0), px);
   };
   const Widen32Bytes widen32;
@@ -242,48 +246,91 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
   const int outline_q = outline > 0 ? Quantise(outline) : 0;
   std::uint32_t rim_argb;
   std::memcpy(&rim_argb, rim.channel, 4);
-  // Dots land all over a frame far larger than the cache, so each one's pixels would be a wait
-  // on memory: their rows are fetched a few dots ahead, while earlier dots are blended.
-  constexpr std::size_t kAhead = 6;
-  const auto prefetch = [&](const Dot& dot) {
-    const float extent = std::min(dot.radius, kMaxDotRadius) + 0.5f * outline + 1;
-    if (!(dot.p.x + extent >= 0 && dot.p.x - extent <= image.width && dot.p.y + extent >= 0 &&
-          dot.p.y - extent <= image.height))
-      return;  // also false for NaN
-    const int x0 = std::max(0, int(dot.p.x - extent)),
-              x1 = std::min(image.width - 1, int(dot.p.x + extent));
-    const int y0 = std::max(0, int(dot.p.y - extent)),
-              y1 = std::min(image.height - 1, int(dot.p.y + extent));
-    for (int y = y0; y <= y1; ++y) {
-      const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
-      __builtin_prefetch(row + 4 * x0, 1);
-      __builtin_prefetch(row + 4 * x1, 1);
-    }
+  // A dot to draw: its sprite's key and its place, worked out ahead of its blend.
+  struct Planned {
+    bool drawn = false;
+    int radius_q, sx, sy, ix, iy;
+    std::uint32_t argb;
+    const DotSprite* sprite;  ///< valid while sprites.generation() is generation
+    std::uint64_t generation;
   };
-  for (std::size_t i = 0; i < std::min(kAhead, batch.dots.size()); ++i) prefetch(batch.dots[i]);
-  for (std::size_t i = 0; i < batch.dots.size(); ++i) {
-    const Dot& dot = batch.dots[i];
-    if (i + kAhead < batch.dots.size()) prefetch(batch.dots[i + kAhead]);
-    if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) continue;
-    const std::uint32_t argb = PremultipliedArgbFast(dot.color);
-    if (argb >> 24 == 0 && outline_q == 0) continue;
+  const auto plan = [&](const Dot& dot) {
+    Planned p;
+    if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) return p;
+    p.argb = PremultipliedArgbFast(dot.color);
+    if (p.argb >> 24 == 0 && outline_q == 0) return p;
     const float radius = std::min(dot.radius, kMaxDotRadius);
     // Reject far-away dots in float, before any conversion to int could overflow.
     const float extent = radius + 0.5f * outline + 1;
     if (dot.p.x + extent < 0 || dot.p.x - extent > image.width || dot.p.y + extent < 0 ||
         dot.p.y - extent > image.height)
-      continue;
+      return p;
     const long qx = RoundNearest(dot.p.x * kDotSubpixels);
     const long qy = RoundNearest(dot.p.y * kDotSubpixels);
     // kDotSubpixels is 16: an arithmetic shift is the floor division, the mask its remainder.
     static_assert(kDotSubpixels == 16);
-    const int ix = static_cast<int>(qx >> 4), iy = static_cast<int>(qy >> 4);
-    const DotSprite& s =
-        sprites.get(Quantise(radius), outline_q, int(qx & 15), int(qy & 15), rim_argb);
-    if (!(avx512 && BlitInside(s, ix - s.reach, iy - s.reach, argb, image)))
-      (avx2 ? BlitAvx2 : BlitSprite)(s, ix - s.reach, iy - s.reach, Pack(argb), rim, image);
-    if (track)
-      image.damage.mark(ix - s.reach, iy - s.reach, ix - s.reach + s.pitch, iy - s.reach + s.size);
+    p.ix = static_cast<int>(qx >> 4), p.iy = static_cast<int>(qy >> 4);
+    p.radius_q = Quantise(radius), p.sx = int(qx & 15), p.sy = int(qy & 15);
+    p.drawn = true;
+    return p;
+  };
+  // Dots land all over a frame and over sprites far larger than the cache, so each one's pixels
+  // and coverage would be a wait on memory. A dot is planned kPlan dots ahead of its blend, and
+  // its sprite's header fetched; kAhead dots ahead its sprite is looked up (built if new), and
+  // its coverage and its rows of the image fetched, while earlier dots are blended.
+  constexpr std::size_t kAhead = 6, kPlan = 2 * kAhead, kRing = 16;
+  static_assert(kPlan < kRing);
+  Planned ring[kRing];
+  const std::size_t n = batch.dots.size();
+  const auto fetch = [&](Planned& p) {
+    if (!p.drawn) return;
+    p.sprite = &sprites.get(p.radius_q, outline_q, p.sx, p.sy, rim_argb);
+    p.generation = sprites.generation();
+    const DotSprite& s = *p.sprite;
+    const int x0 = std::max(0, p.ix - s.reach), x1 = std::min(image.width, p.ix - s.reach + s.size);
+    const int y0 = std::max(0, p.iy - s.reach),
+              y1 = std::min(image.height, p.iy - s.reach + s.size);
+    for (int y = y0; y < y1 && x0 < x1; ++y) {
+      const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
+      __builtin_prefetch(row + 4 * x0, 1);
+      __builtin_prefetch(row + 4 * (x1 - 1), 1);
+    }
+    // The planes the blend reads, but not those of big dots: their rows are long enough
+    // for the hardware's own prefetch, and they would evict the other dots' lines
+    constexpr std::size_t kMaxFetch = 4096;
+    if (s.fill.size() > kMaxFetch) return;
+    const auto lines = [](const std::vector<std::uint8_t>& plane) {
+      for (std::size_t at = 0; at < plane.size(); at += 64) __builtin_prefetch(plane.data() + at);
+    };
+    lines(s.fill);
+    if (!s.ring.empty()) {
+      if (avx2) {
+        lines(s.rim_add), lines(s.rim_keep);
+      } else {
+        lines(s.ring);
+      }
+    }
+  };
+  for (std::size_t i = 0; i < std::min(kPlan, n); ++i) {
+    ring[i % kRing] = plan(batch.dots[i]);
+    if (i < kAhead) fetch(ring[i % kRing]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + kPlan < n) {
+      Planned& p = ring[(i + kPlan) % kRing] = plan(batch.dots[i + kPlan]);
+      if (p.drawn) sprites.prefetch(p.radius_q, outline_q, p.sx, p.sy);
+    }
+    if (i + kAhead < n) fetch(ring[(i + kAhead) % kRing]);
+    Planned& p = ring[i % kRing];
+    if (!p.drawn) continue;
+    // A later dot's lookup may have started the cache over since this one's
+    if (p.generation != sprites.generation())
+      p.sprite = &sprites.get(p.radius_q, outline_q, p.sx, p.sy, rim_argb);
+    const DotSprite& s = *p.sprite;
+    const int x0 = p.ix - s.reach, y0 = p.iy - s.reach;
+    if (!(avx512 && BlitInside(s, x0, y0, p.argb, image)))
+      (avx2 ? BlitAvx2 : BlitSprite)(s, x0, y0, Pack(p.argb), rim, image);
+    if (track) image.damage.mark(x0, y0, x0 + s.pitch, y0 + s.size);
   }
 }
 

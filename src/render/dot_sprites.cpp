@@ -106,22 +106,21 @@ void BuildRimTables(DotSprite& sprite, std::uint32_t rim_argb) {
 
 const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy,
                                  std::uint32_t rim_argb) {
+  assert(radius_q > 0 && outline_q >= 0);
   if (bytes_ > budget_) {
-    shapes_.clear();
-    last_key_ = ~std::uint64_t(0);
-    last_shape_ = nullptr;
+    by_radius_.clear();
     bytes_ = 0;
+    ++generation_;
   }
-  const std::uint64_t key =
-      (std::uint64_t(std::uint32_t(radius_q)) << 32) | std::uint32_t(outline_q);
-  // Batches mostly share one radius: skip the hash lookup for a run of equal shapes.
-  if (key != last_key_) {
-    auto [it, inserted] = shapes_.try_emplace(key);
-    if (inserted) bytes_ += it->second.offsets.size() * sizeof(DotSprite);
-    last_shape_ = &it->second;
-    last_key_ = key;
+  Shape* shape = const_cast<Shape*>(find(radius_q, outline_q));
+  if (!shape) {
+    if (std::size_t(radius_q) >= by_radius_.size()) by_radius_.resize(radius_q + 1);
+    shape = by_radius_[radius_q]
+                .emplace_back(Outlined{outline_q, std::make_unique<Shape>()})
+                .shape.get();
+    bytes_ += shape->offsets.size() * sizeof(DotSprite);
   }
-  DotSprite& sprite = last_shape_->offsets[sy * kDotSubpixels + sx];
+  DotSprite& sprite = shape->offsets[sy * kDotSubpixels + sx];
   if (sprite.size == 0) {
     sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
     bytes_ += sprite.fill.size() + sprite.ring.size() + sprite.spans.size() * sizeof(SpriteSpan);

@@ -3,7 +3,7 @@
 // cached, so that drawing a dot is one 8-bit blend per pixel instead of a Cairo path fill.
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 namespace warpreel {
@@ -56,8 +56,20 @@ class DotSprites {
   /// starting over never changes a pixel, only the time to draw.
   explicit DotSprites(std::size_t budget_bytes = std::size_t(64) << 20) : budget_(budget_bytes) {}
   /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use, with its
-  /// rim tables for rim_argb. The reference stays valid until the next call.
+  /// rim tables for rim_argb. The reference stays valid until the cache starts over, which
+  /// only a later call can do: while generation() is unchanged.
   const DotSprite& get(int radius_q, int outline_q, int sx, int sy, std::uint32_t rim_argb = 0);
+  /// Asks the CPU to fetch what get() with these arguments will read first, if that sprite is
+  /// built already: for a caller that knows its next sprites a few dots ahead.
+  void prefetch(int radius_q, int outline_q, int sx, int sy) const {
+    if (const Shape* shape = find(radius_q, outline_q)) {
+      const DotSprite* sprite = &shape->offsets[sy * kDotSubpixels + sx];
+      __builtin_prefetch(sprite);
+      __builtin_prefetch(reinterpret_cast<const char*>(sprite) + sizeof(DotSprite) - 1);
+    }
+  }
+  /// Counts the times the cache started over.
+  std::uint64_t generation() const { return generation_; }
   /// Bytes held by built sprites.
   std::size_t bytes() const { return bytes_; }
 
@@ -66,11 +78,25 @@ class DotSprites {
   struct Shape {
     std::vector<DotSprite> offsets = std::vector<DotSprite>(kDotSubpixels * kDotSubpixels);
   };
-  std::unordered_map<std::uint64_t, Shape> shapes_;
-  std::uint64_t last_key_ = ~std::uint64_t(0);
-  Shape* last_shape_ = nullptr;
+  /// The shapes of one radius, one per rim width (a scene has one or two: plain and
+  /// emphasised dots).
+  struct Outlined {
+    int outline_q;
+    std::unique_ptr<Shape> shape;
+  };
+  const Shape* find(int radius_q, int outline_q) const {
+    if (radius_q < 0 || std::size_t(radius_q) >= by_radius_.size()) return nullptr;
+    for (const Outlined& o : by_radius_[radius_q])
+      if (o.outline_q == outline_q) return o.shape.get();
+    return nullptr;
+  }
+  /// Indexed by radius_q (at most kMaxDotRadius * kDotSubpixels for the blitter's dots): dots
+  /// sized by weight have nearly all their own radius, and a hash lookup per dot cost more
+  /// than this array's.
+  std::vector<std::vector<Outlined>> by_radius_;
   std::size_t budget_;
   std::size_t bytes_ = 0;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace warpreel
