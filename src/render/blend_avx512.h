@@ -8,13 +8,16 @@
 #include <immintrin.h>
 
 #include <cstdint>
+#include <cstring>
 
 namespace warpreel::avx512 {
 
-/// Div255 on 32 words.
+/// Div255 on 32 words, for x <= 255 * 255 (a product of two bytes). With y = x + 128,
+/// (y + (y >> 8)) >> 8 is floor((y + floor(y / 256)) / 256), which no multiple of 256 lies
+/// between it and floor((257 y / 256) / 256) = floor(257 y / 65536): the high word of y * 257.
+/// The same integers in two steps instead of four.
 WARPREEL_AVX512 inline __m512i Div255(__m512i x) {
-  x = _mm512_add_epi16(x, _mm512_set1_epi16(128));
-  return _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+  return _mm512_mulhi_epu16(_mm512_add_epi16(x, _mm512_set1_epi16(128)), _mm512_set1_epi16(257));
 }
 
 /// The bytes of mask widened to words (0 where mask is clear; nothing is read there).
@@ -31,6 +34,27 @@ WARPREEL_AVX512 inline __m512i Widen32(const std::uint8_t* p) {
 WARPREEL_AVX512 inline __m512i Widen16(const std::uint8_t* p) {
   return _mm512_cvtepu8_epi16(
       _mm256_zextsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+}
+
+/// Eight pixels' coverage bytes, each spread over its pixel's four words.
+WARPREEL_AVX512 inline __m512i Spread8(const std::uint8_t* p) {
+  std::int64_t bytes;
+  std::memcpy(&bytes, p, 8);
+  // both 128-bit lanes hold the eight bytes; each lane spreads four of them
+  const __m256i spread =
+      _mm256_shuffle_epi8(_mm256_set1_epi64x(bytes),
+                          _mm256_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,  //
+                                           4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7));
+  return _mm512_cvtepu8_epi16(spread);
+}
+
+/// Four pixels' coverage bytes spread as Spread8 spreads them, and 16 zero words above them.
+WARPREEL_AVX512 inline __m512i Spread4(const std::uint8_t* p) {
+  std::int32_t bytes;
+  std::memcpy(&bytes, p, 4);
+  const __m128i spread = _mm_shuffle_epi8(
+      _mm_cvtsi32_si128(bytes), _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3));
+  return _mm512_cvtepu8_epi16(_mm256_zextsi128_si256(spread));
 }
 
 /// A premultiplied ARGB32 word's bytes for eight pixels, and its alpha in every word.

@@ -34,20 +34,23 @@ ChunkColor Pack(std::uint32_t argb) {
   return packed;
 }
 
-/// OverByte for whole chunks: a fixed trip count, so -O2 turns it into straight vector code.
+/// OverByte for whole chunks, a pixel's coverage for its four bytes: a fixed trip count, so -O2
+/// turns it into straight vector code.
 inline void OverChunk(std::uint8_t* __restrict d, const std::uint8_t* __restrict cover,
                       const ChunkColor& __restrict s) {
-  for (int i = 0; i < kChunkBytes; ++i) d[i] = OverByte(d[i], cover[i], s.channel[i], s.alpha[i]);
+  for (int i = 0; i < kChunkBytes; ++i)
+    d[i] = OverByte(d[i], cover[i / 4], s.channel[i], s.alpha[i]);
 }
 
-/// OverByte for the first `bytes` bytes of a chunk (one cut by the image's edge).
-inline void OverPart(std::uint8_t* d, const std::uint8_t* cover, const ChunkColor& s, int bytes) {
-  for (int i = 0; i < bytes; ++i) d[i] = OverByte(d[i], cover[i], s.channel[i], s.alpha[i]);
+/// OverByte for the first `pixels` pixels of a chunk (one cut by the image's edge).
+inline void OverPart(std::uint8_t* d, const std::uint8_t* cover, const ChunkColor& s, int pixels) {
+  for (int i = 0; i < 4 * pixels; ++i)
+    d[i] = OverByte(d[i], cover[i / 4], s.channel[i], s.alpha[i]);
 }
 
 /// Blends sprite s with its top-left pixel at (x0, y0), clipped to the image: the fill, then
 /// the rim over it, chunk by chunk while the pixels are in cache. Whole chunks go through
-/// full(d, at), at the chunk's offset into the sprite's byte planes; always inlined, so that
+/// full(d, at), at the chunk's first pixel in the sprite's planes; always inlined, so that
 /// the AVX2 caller's full() is inlined too.
 template <class Full>
 [[gnu::always_inline]] inline void ForEachChunk(const DotSprite& s, int x0, int y0,
@@ -63,15 +66,15 @@ template <class Full>
     std::uint8_t* row = image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0;
     for (int sy = 0; sy < s.size; ++sy, row += image.stride)
       for (int chunk = 0; chunk < chunks; ++chunk)
-        full(row + 4 * kDotChunk * chunk, std::size_t(4) * (sy * s.pitch + chunk * kDotChunk));
+        full(row + 4 * kDotChunk * chunk, std::size_t(sy) * s.pitch + chunk * kDotChunk);
     return;
   }
   for (int sy = row_begin; sy < row_end; ++sy) {
     std::uint8_t* row = image.pixels.data() + std::size_t(y0 + sy) * image.stride;
-    const std::size_t sprite_row = std::size_t(4) * sy * s.pitch;
+    const std::size_t sprite_row = std::size_t(sy) * s.pitch;
     for (int chunk = s.spans[sy].begin; chunk < s.spans[sy].end; ++chunk) {
       const int sx = chunk * kDotChunk, x = x0 + sx;
-      const std::size_t at = sprite_row + 4 * sx;
+      const std::size_t at = sprite_row + sx;
       if (x >= 0 && x + kDotChunk <= image.width) {
         full(row + 4 * x, at);
         continue;
@@ -80,8 +83,8 @@ template <class Full>
       const int begin = std::max(0, -x), end = std::min(kDotChunk, image.width - x);
       if (begin >= end) continue;
       std::uint8_t* d = row + 4 * (x + begin);
-      OverPart(d, s.fill.data() + at + 4 * begin, fill, 4 * (end - begin));
-      if (has_ring) OverPart(d, s.ring.data() + at + 4 * begin, rim, 4 * (end - begin));
+      OverPart(d, s.fill.data() + at + begin, fill, end - begin);
+      if (has_ring) OverPart(d, s.ring.data() + at + begin, rim, end - begin);
     }
   }
 }
@@ -99,13 +102,22 @@ void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, cons
 // The same arithmetic as OverByte on a chunk's 16 bytes widened to 16 bits in one AVX2
 // register (SSE2 needs two), the fill and the rim blended before the pixels are stored again.
 
+/// Div255 as avx512::Div255 computes it (the same integers, in two steps instead of four).
 WARPREEL_AVX2 inline __m256i Div255x16(__m256i x) {
-  x = _mm256_add_epi16(x, _mm256_set1_epi16(128));
-  return _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
+  return _mm256_mulhi_epu16(_mm256_add_epi16(x, _mm256_set1_epi16(128)), _mm256_set1_epi16(257));
 }
 
 WARPREEL_AVX2 inline __m256i Widen(const std::uint8_t* p) {
   return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+/// A chunk's four coverage bytes, each spread over its pixel's four words.
+WARPREEL_AVX2 inline __m256i Spread(const std::uint8_t* p) {
+  std::int32_t bytes;
+  std::memcpy(&bytes, p, 4);
+  const __m128i spread = _mm_shuffle_epi8(
+      _mm_cvtsi32_si128(bytes), _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3));
+  return _mm256_cvtepu8_epi16(spread);
 }
 
 WARPREEL_AVX2 inline __m256i Over16(__m256i d, __m256i c, __m256i s, __m256i a) {
@@ -122,20 +134,19 @@ WARPREEL_AVX2 inline __m256i OverOpaque16(__m256i d, __m256i c, __m256i s) {
                           Div255x16(_mm256_mullo_epi16(d, keep)));
 }
 
-// The fill blended as Over16, or OverOpaque16 for opaque dots; the rim from the sprite's tables
-// (its share added, what is under it kept by rim_keep / 255): the integers of OverByte, with
-// fewer multiplies
+// The fill blended as Over16, or OverOpaque16 for opaque dots, then the rim as Over16: the
+// integers of OverByte
 template <bool kOpaque>
 WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill,
                                   const ChunkColor& rim, Image& image) {
   const __m256i fill_s = Widen(fill.channel), fill_a = Widen(fill.alpha);
+  const __m256i rim_s = Widen(rim.channel), rim_a = Widen(rim.alpha);
   const bool has_ring = !s.ring.empty();
+  const std::uint8_t *cover = s.fill.data(), *ring = s.ring.data();
   ForEachChunk(s, x0, y0, fill, rim, image, [&](std::uint8_t* d, std::size_t at) WARPREEL_AVX2 {
-    __m256i px = kOpaque ? OverOpaque16(Widen(d), Widen(s.fill.data() + at), fill_s)
-                         : Over16(Widen(d), Widen(s.fill.data() + at), fill_s, fill_a);
-    if (has_ring)
-      px = _mm256_add_epi16(Widen(s.rim_add.data() + at),
-                            Div255x16(_mm256_mullo_epi16(px, Widen(s.rim_keep.data() + at))));
+    __m256i px = kOpaque ? OverOpaque16(Widen(d), Spread(cover + at), fill_s)
+                         : Over16(Widen(d), Spread(cover + at), fill_s, fill_a);
+    if (has_ring) px = Over16(px, Spread(ring + at), rim_s, rim_a);
     // Values are <= 255: pack the two 128-bit halves' words into 16 bytes
     const __m256i bytes = _mm256_permute4x64_epi64(_mm256_packus_epi16(px, px), 0x08);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(d), _mm256_castsi256_si128(bytes));
@@ -144,11 +155,15 @@ WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const Chun
 
 // (function objects rather than lambdas: a captureless lambda's conversion to a function pointer
 // would return a 512-bit vector under the default ABI, which GCC warns of)
-struct Widen32Bytes {
+// (a full step: 32 bytes of the image, eight pixels' coverage)
+struct FullStep {
   WARPREEL_AVX512 __m512i operator()(const std::uint8_t* p) const { return avx512::Widen32(p); }
+  WARPREEL_AVX512 __m512i spread(const std::uint8_t* p) const { return avx512::Spread8(p); }
 };
-struct Widen16Bytes {
+// (a half step: 16 bytes, four pixels)
+struct HalfStep {
   WARPREEL_AVX512 __m512i operator()(const std::uint8_t* p) const { return avx512::Widen16(p); }
+  WARPREEL_AVX512 __m512i spread(const std::uint8_t* p) const { return avx512::Spread4(p); }
 };
 
 // A sprite wholly inside the image, eight pixels (a 512-bit register of 16-bit words) at a time,
@@ -159,38 +174,33 @@ struct Widen16Bytes {
 // plain form's undefined pass-through operand.)
 template <bool kOpaque>
 WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::uint32_t argb,
-                                      Image& image) {
+                                      std::uint32_t rim_argb, Image& image) {
   namespace v = avx512;
-  const v::Color fill = v::ColorOf(argb);
+  const v::Color fill = v::ColorOf(argb), rim = v::ColorOf(rim_argb);
   const bool has_ring = !s.ring.empty();
   const int full = s.pitch / 8;
   const bool half = s.pitch % 8 != 0;
-  // A step of 32 bytes, or the row's last 16 through widen16: the sprite's planes are read no
-  // further than the row's pitch (the last row's end is the end of the plane)
+  // A step of eight pixels, or the row's last four as a half step: the sprite's planes are read
+  // no further than the row's pitch (the last row's end is the end of the plane)
   // (the planes' addresses in locals: the stores to the image could alias the vectors'
   // members, so the compiler would load them again for every step)
-  const std::uint8_t *cover = s.fill.data(), *rim_add = s.rim_add.data(),
-                     *rim_keep = s.rim_keep.data();
-  const auto blend = [&](std::uint8_t* d, std::size_t at, auto widen) WARPREEL_AVX512 {
-    __m512i px = v::Over<kOpaque>(widen(d), widen(cover + at), fill);
-    if (has_ring)  // the rim from the sprite's tables, as the AVX2 loop blends it
-      px = _mm512_add_epi16(widen(rim_add + at),
-                            v::Div255(_mm512_mullo_epi16(px, widen(rim_keep + at))));
+  const std::uint8_t *cover = s.fill.data(), *ring = s.ring.data();
+  const auto blend = [&](std::uint8_t* d, std::size_t at, auto step) WARPREEL_AVX512 {
+    __m512i px = v::Over<kOpaque>(step(d), step.spread(cover + at), fill);
+    if (has_ring) px = v::Over<false>(px, step.spread(ring + at), rim);
     return _mm512_maskz_cvtepi16_epi8(~__mmask32(0), px);
   };
-  const Widen32Bytes widen32;
-  const Widen16Bytes widen16;
   std::uint8_t* row = image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0;
   for (int sy = 0; sy < s.size; ++sy, row += image.stride) {
-    const std::size_t at = std::size_t(4) * sy * s.pitch;
+    const std::size_t at = std::size_t(sy) * s.pitch;
     for (int step = 0; step < full; ++step) {
       std::uint8_t* d = row + 32 * step;
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d), blend(d, at + 32 * step, widen32));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d), blend(d, at + 8 * step, FullStep{}));
     }
     if (half) {
       std::uint8_t* d = row + 32 * full;
       _mm_storeu_si128(reinterpret_cast<__m128i*>(d),
-                       _mm256_castsi256_si128(blend(d, at + 32 * full, widen16)));
+                       _mm256_castsi256_si128(blend(d, at + 8 * full, HalfStep{})));
     }
   }
 }
@@ -202,10 +212,12 @@ void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const 
 }
 
 /// Blends s with the AVX-512 loop and returns true if it lies wholly inside the image.
-bool BlitInside(const DotSprite& s, int x0, int y0, std::uint32_t argb, Image& image) {
+bool BlitInside(const DotSprite& s, int x0, int y0, std::uint32_t argb, std::uint32_t rim_argb,
+                Image& image) {
   if (!(x0 >= 0 && x0 + s.pitch <= image.width && y0 >= 0 && y0 + s.size <= image.height))
     return false;
-  (argb >> 24 == 255 ? BlitInsideAvx512<true> : BlitInsideAvx512<false>)(s, x0, y0, argb, image);
+  (argb >> 24 == 255 ? BlitInsideAvx512<true> : BlitInsideAvx512<false>)(s, x0, y0, argb, rim_argb,
+                                                                         image);
   return true;
 }
 
@@ -220,7 +232,7 @@ void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const 
 bool HasAvx2() {
   return false;
 }
-bool BlitInside(const DotSprite&, int, int, std::uint32_t, Image&) {
+bool BlitInside(const DotSprite&, int, int, std::uint32_t, std::uint32_t, Image&) {
   return false;
 }
 #endif
@@ -284,7 +296,7 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
   const std::size_t n = batch.dots.size();
   const auto fetch = [&](Planned& p) {
     if (!p.drawn) return;
-    p.sprite = &sprites.get(p.radius_q, outline_q, p.sx, p.sy, rim_argb);
+    p.sprite = &sprites.get(p.radius_q, outline_q, p.sx, p.sy);
     p.generation = sprites.generation();
     const DotSprite& s = *p.sprite;
     const int x0 = std::max(0, p.ix - s.reach), x1 = std::min(image.width, p.ix - s.reach + s.size);
@@ -295,20 +307,13 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
       __builtin_prefetch(row + 4 * x0, 1);
       __builtin_prefetch(row + 4 * (x1 - 1), 1);
     }
-    // The planes the blend reads, but not those of big dots: their rows are long enough
-    // for the hardware's own prefetch, and they would evict the other dots' lines
-    constexpr std::size_t kMaxFetch = 4096;
+    // The coverage too, but not big dots': their rows are long enough for the hardware's own
+    // prefetch, and they would evict the other dots' lines
+    constexpr std::size_t kMaxFetch = 1024;
     if (s.fill.size() > kMaxFetch) return;
-    const auto lines = [](const std::vector<std::uint8_t>& plane) {
-      for (std::size_t at = 0; at < plane.size(); at += 64) __builtin_prefetch(plane.data() + at);
-    };
-    lines(s.fill);
-    if (!s.ring.empty()) {
-      if (avx2) {
-        lines(s.rim_add), lines(s.rim_keep);
-      } else {
-        lines(s.ring);
-      }
+    for (std::size_t at = 0; at < s.fill.size(); at += 64) {
+      __builtin_prefetch(s.fill.data() + at);
+      if (!s.ring.empty()) __builtin_prefetch(s.ring.data() + at);
     }
   };
   for (std::size_t i = 0; i < std::min(kPlan, n); ++i) {
@@ -325,10 +330,10 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
     if (!p.drawn) continue;
     // A later dot's lookup may have started the cache over since this one's
     if (p.generation != sprites.generation())
-      p.sprite = &sprites.get(p.radius_q, outline_q, p.sx, p.sy, rim_argb);
+      p.sprite = &sprites.get(p.radius_q, outline_q, p.sx, p.sy);
     const DotSprite& s = *p.sprite;
     const int x0 = p.ix - s.reach, y0 = p.iy - s.reach;
-    if (!(avx512 && BlitInside(s, x0, y0, p.argb, image)))
+    if (!(avx512 && BlitInside(s, x0, y0, p.argb, rim_argb, image)))
       (avx2 ? BlitAvx2 : BlitSprite)(s, x0, y0, Pack(p.argb), rim, image);
     if (track) image.damage.mark(x0, y0, x0 + s.pitch, y0 + s.size);
   }

@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstring>
-
-#include "render/raster_color.h"
 
 namespace warpreel {
 namespace {
@@ -34,14 +31,13 @@ void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<
   }
 }
 
-/// The plane as bytes in the sprite's padded four-bytes-per-pixel layout.
+/// The plane as bytes in the sprite's padded rows.
 std::vector<std::uint8_t> ToBytes(const std::vector<double>& plane, int size, int pitch) {
-  std::vector<std::uint8_t> bytes(std::size_t(4) * pitch * size, 0);
+  std::vector<std::uint8_t> bytes(std::size_t(pitch) * size, 0);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const double c = std::clamp(plane[y * size + x], 0.0, 1.0);
-      std::fill_n(&bytes[4 * (std::size_t(y) * pitch + x)], 4,
-                  static_cast<std::uint8_t>(std::lround(c * 255)));
+      bytes[std::size_t(y) * pitch + x] = static_cast<std::uint8_t>(std::lround(c * 255));
     }
   return bytes;
 }
@@ -77,7 +73,7 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
   for (int y = 0; y < n; ++y) {
     int first = n, last = -1;
     for (int x = 0; x < n; ++x) {
-      const std::size_t at = 4 * (std::size_t(y) * sprite.pitch + x);
+      const std::size_t at = std::size_t(y) * sprite.pitch + x;
       if (sprite.fill[at] || (!sprite.ring.empty() && sprite.ring[at]))
         first = std::min(first, x), last = x;
     }
@@ -86,26 +82,7 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
   return sprite;
 }
 
-namespace {
-
-void BuildRimTables(DotSprite& sprite, std::uint32_t rim_argb) {
-  std::uint8_t channel[4];  // in memory order, as the ring's bytes are
-  std::memcpy(channel, &rim_argb, 4);
-  const std::uint8_t alpha = static_cast<std::uint8_t>(rim_argb >> 24);
-  sprite.rim_add.resize(sprite.ring.size());
-  sprite.rim_keep.resize(sprite.ring.size());
-  for (std::size_t i = 0; i < sprite.ring.size(); ++i) {
-    const std::uint16_t c = sprite.ring[i];
-    sprite.rim_add[i] = static_cast<std::uint8_t>(Div255(c * channel[i % 4]));
-    sprite.rim_keep[i] = static_cast<std::uint8_t>(255 - Div255(c * alpha));
-  }
-  sprite.rim_argb = rim_argb;
-}
-
-}  // namespace
-
-const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy,
-                                 std::uint32_t rim_argb) {
+const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
   assert(radius_q > 0 && outline_q >= 0);
   if (bytes_ > budget_) {
     by_radius_.clear();
@@ -124,10 +101,6 @@ const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy,
   if (sprite.size == 0) {
     sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
     bytes_ += sprite.fill.size() + sprite.ring.size() + sprite.spans.size() * sizeof(SpriteSpan);
-  }
-  if (!sprite.ring.empty() && (sprite.rim_add.empty() || sprite.rim_argb != rim_argb)) {
-    if (sprite.rim_add.empty()) bytes_ += 2 * sprite.ring.size();
-    BuildRimTables(sprite, rim_argb);
   }
   return sprite;
 }

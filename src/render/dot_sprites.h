@@ -24,23 +24,19 @@ struct SpriteSpan {
   int begin = 0, end = 0;
 };
 
-/// The 8-bit coverage of one dot shape at one subpixel offset. Each pixel's coverage is stored
-/// four times, once per byte of the ARGB32 pixel it blends into, so the blend runs byte-wise.
+/// The 8-bit coverage of one dot shape at one subpixel offset, a byte per pixel: the blitter
+/// spreads it over the four bytes of the ARGB32 pixel it blends into. (Stored four times per
+/// pixel, with the rim's blend tabled, the sprites of dots with continuous radii took six times
+/// the memory, far more than the cache, and the blend waited on its loads.)
 /// The dot's centre lies in pixel (reach, reach); pixels past size in a row have coverage 0.
 struct DotSprite {
   int size = 0;  ///< width and height of the covered square, px
   int reach = 0;
   int pitch = 0;                   ///< pixels per stored row: size rounded up to kDotChunk
-  std::vector<std::uint8_t> fill;  ///< the disc of the dot's radius, 4 * pitch * size bytes
+  std::vector<std::uint8_t> fill;  ///< the disc of the dot's radius, pitch * size bytes
   std::vector<std::uint8_t>
       ring;                       ///< the rim, an annulus centred on the disc's edge; empty if none
   std::vector<SpriteSpan> spans;  ///< per row, the chunks where fill or ring is not zero
-  /// The rim's blend with one colour, per byte as ring is stored: what the rim adds,
-  /// Div255(ring x channel), and the share of what lies under it that stays, 255 -
-  /// Div255(ring x alpha). All dots of a batch share the rim's colour, so the blitter looks
-  /// these up instead of multiplying. For rim_argb (premultiplied ARGB32); empty without a rim.
-  std::vector<std::uint8_t> rim_add, rim_keep;
-  std::uint32_t rim_argb = 0;
 };
 
 /// Builds the sprite of a disc of radius radius_q and a rim of width outline_q (both in
@@ -55,10 +51,10 @@ class DotSprites {
   /// for dots sized by weight, build many shapes). Sprites are pure functions of their key, so
   /// starting over never changes a pixel, only the time to draw.
   explicit DotSprites(std::size_t budget_bytes = std::size_t(64) << 20) : budget_(budget_bytes) {}
-  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use, with its
-  /// rim tables for rim_argb. The reference stays valid until the cache starts over, which
-  /// only a later call can do: while generation() is unchanged.
-  const DotSprite& get(int radius_q, int outline_q, int sx, int sy, std::uint32_t rim_argb = 0);
+  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use. The
+  /// reference stays valid until the cache starts over, which only a later call can do: while
+  /// generation() is unchanged.
+  const DotSprite& get(int radius_q, int outline_q, int sx, int sy);
   /// Asks the CPU to fetch what get() with these arguments will read first, if that sprite is
   /// built already: for a caller that knows its next sprites a few dots ahead.
   void prefetch(int radius_q, int outline_q, int sx, int sy) const {
