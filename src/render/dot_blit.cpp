@@ -323,7 +323,11 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
   for (std::size_t i = 0; i < n; ++i) {
     if (i + kPlan < n) {
       Planned& p = ring[(i + kPlan) % kRing] = plan(batch.dots[i + kPlan]);
-      if (p.drawn) sprites.prefetch(p.radius_q, outline_q, p.sx, p.sy);
+      if (const DotSprite* slot =
+              p.drawn ? sprites.slot(p.radius_q, outline_q, p.sx, p.sy) : nullptr) {
+        __builtin_prefetch(slot);
+        __builtin_prefetch(reinterpret_cast<const char*>(slot) + sizeof(DotSprite) - 1);
+      }
     }
     if (i + kAhead < n) fetch(ring[(i + kAhead) % kRing]);
     Planned& p = ring[i % kRing];

@@ -55,14 +55,13 @@ class DotSprites {
   /// reference stays valid until the cache starts over, which only a later call can do: while
   /// generation() is unchanged.
   const DotSprite& get(int radius_q, int outline_q, int sx, int sy);
-  /// Asks the CPU to fetch what get() with these arguments will read first, if that sprite is
-  /// built already: for a caller that knows its next sprites a few dots ahead.
-  void prefetch(int radius_q, int outline_q, int sx, int sy) const {
-    if (const Shape* shape = find(radius_q, outline_q)) {
-      const DotSprite* sprite = &shape->offsets[sy * kDotSubpixels + sx];
-      __builtin_prefetch(sprite);
-      __builtin_prefetch(reinterpret_cast<const char*>(sprite) + sizeof(DotSprite) - 1);
-    }
+  /// Where get() with these arguments will find the sprite, if its shape is known already
+  /// (nullptr if not), built or not: for a caller that knows its next sprites a few dots ahead
+  /// and fetches their headers. (The caller prefetches: GCC takes a function that only
+  /// prefetches for one without effects and drops its calls.)
+  const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
+    const Shape* shape = find(radius_q, outline_q);
+    return shape ? &shape->offsets[sy * kDotSubpixels + sx] : nullptr;
   }
   /// Counts the times the cache started over.
   std::uint64_t generation() const { return generation_; }
