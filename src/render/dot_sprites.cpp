@@ -23,9 +23,12 @@ void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<
       const double top = cy - h, bottom = cy + h;
       const int first = std::max(0, static_cast<int>(std::floor(top)));
       const int last = std::min(size - 1, static_cast<int>(std::floor(bottom)));
+      // A chord of length 0 or less (a row the column only touches) adds a zero, which
+      // leaves any cell's value as it is (its sign too, as no cell is -0): no branch to
+      // mispredict.
       for (int py = first; py <= last; ++py) {
         const double chord = std::min<double>(py + 1, bottom) - std::max<double>(py, top);
-        if (chord > 0) plane[py * size + px] += chord * weight;
+        plane[py * size + px] += std::max(chord, 0.0) * weight;
       }
     }
   }
