@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "render/blend_avx512.h"
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
 #include "render/raster.h"
@@ -345,6 +346,26 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
     }
   CHECK(tiny.bytes() < 200000);
 }
+
+#if defined(__x86_64__)
+/// How many of the products of two bytes avx512::Div255 divides otherwise than Div255.
+WARPREEL_AVX512 int Div255Differences() {
+  int differ = 0;
+  for (int x0 = 0; x0 <= 255 * 255; x0 += 32) {
+    alignas(64) std::uint16_t x[32], q[32];
+    for (int i = 0; i < 32; ++i) x[i] = std::uint16_t(std::min(x0 + i, 255 * 255));
+    _mm512_store_si512(q, avx512::Div255(_mm512_load_si512(x)));
+    for (int i = 0; i < 32; ++i) differ += q[i] != Div255(x[i]);
+  }
+  return differ;
+}
+
+TEST_CASE("the SIMD Div255, a multiply-high, is Div255 for every product of two bytes",
+          "[render]") {
+  if (!cpu::HasAvx512()) return;  // nothing to compare on this CPU
+  CHECK(Div255Differences() == 0);
+}
+#endif
 
 TEST_CASE("the AVX-512, the AVX2 and the portable dot blend give the same pixels", "[render]") {
   // Random dots of many radii and subpixel offsets, rimmed, some across the edges; radii whose
