@@ -12,10 +12,10 @@
 
 namespace warpreel::avx512 {
 
-/// Div255 on 32 words, for x <= 255 * 255 (a product of two bytes). With y = x + 128,
-/// (y + (y >> 8)) >> 8 is floor((y + floor(y / 256)) / 256), which no multiple of 256 lies
-/// between it and floor((257 y / 256) / 256) = floor(257 y / 65536): the high word of y * 257.
-/// The same integers in two steps instead of four.
+/// Div255 on 32 words, for x <= 255 * 255 (a product of two bytes), in two instructions
+/// instead of four: with y = x + 128, Div255's (y + (y >> 8)) >> 8 is floor(m / 256) for the
+/// integer m = y + floor(y / 256), and the high word of y * 257 is floor((m + f) / 256) for
+/// the fraction f = y / 256 - floor(y / 256) < 1, which reaches no further multiple of 256.
 WARPREEL_AVX512 inline __m512i Div255(__m512i x) {
   return _mm512_mulhi_epu16(_mm512_add_epi16(x, _mm512_set1_epi16(128)), _mm512_set1_epi16(257));
 }

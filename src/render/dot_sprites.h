@@ -26,7 +26,7 @@ struct SpriteSpan {
 
 /// The 8-bit coverage of one dot shape at one subpixel offset, a byte per pixel: the blitter
 /// spreads it over the four bytes of the ARGB32 pixel it blends into. (Stored four times per
-/// pixel, with the rim's blend tabled, the sprites of dots with continuous radii took six times
+/// pixel, with the rim's blend tabled, the sprites of dots with continuous radii took 4-6 times
 /// the memory, far more than the cache, and the blend waited on its loads.)
 /// The dot's centre lies in pixel (reach, reach); pixels past size in a row have coverage 0.
 struct DotSprite {
