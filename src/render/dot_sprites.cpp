@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstring>
-
-#include "render/raster_color.h"
 
 namespace warpreel {
 namespace {
@@ -26,22 +23,24 @@ void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<
       const double top = cy - h, bottom = cy + h;
       const int first = std::max(0, static_cast<int>(std::floor(top)));
       const int last = std::min(size - 1, static_cast<int>(std::floor(bottom)));
+      // A chord of length 0 or less (a row the column only touches) adds a zero, which
+      // leaves any cell's value as it is (its sign too, as no cell is -0): no branch to
+      // mispredict.
       for (int py = first; py <= last; ++py) {
         const double chord = std::min<double>(py + 1, bottom) - std::max<double>(py, top);
-        if (chord > 0) plane[py * size + px] += chord * weight;
+        plane[py * size + px] += std::max(chord, 0.0) * weight;
       }
     }
   }
 }
 
-/// The plane as bytes in the sprite's padded four-bytes-per-pixel layout.
+/// The plane as bytes in the sprite's padded rows.
 std::vector<std::uint8_t> ToBytes(const std::vector<double>& plane, int size, int pitch) {
-  std::vector<std::uint8_t> bytes(std::size_t(4) * pitch * size, 0);
+  std::vector<std::uint8_t> bytes(std::size_t(pitch) * size, 0);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const double c = std::clamp(plane[y * size + x], 0.0, 1.0);
-      std::fill_n(&bytes[4 * (std::size_t(y) * pitch + x)], 4,
-                  static_cast<std::uint8_t>(std::lround(c * 255)));
+      bytes[std::size_t(y) * pitch + x] = static_cast<std::uint8_t>(std::lround(c * 255));
     }
   return bytes;
 }
@@ -77,7 +76,7 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
   for (int y = 0; y < n; ++y) {
     int first = n, last = -1;
     for (int x = 0; x < n; ++x) {
-      const std::size_t at = 4 * (std::size_t(y) * sprite.pitch + x);
+      const std::size_t at = std::size_t(y) * sprite.pitch + x;
       if (sprite.fill[at] || (!sprite.ring.empty() && sprite.ring[at]))
         first = std::min(first, x), last = x;
     }
@@ -86,49 +85,25 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
   return sprite;
 }
 
-namespace {
-
-void BuildRimTables(DotSprite& sprite, std::uint32_t rim_argb) {
-  std::uint8_t channel[4];  // in memory order, as the ring's bytes are
-  std::memcpy(channel, &rim_argb, 4);
-  const std::uint8_t alpha = static_cast<std::uint8_t>(rim_argb >> 24);
-  sprite.rim_add.resize(sprite.ring.size());
-  sprite.rim_keep.resize(sprite.ring.size());
-  for (std::size_t i = 0; i < sprite.ring.size(); ++i) {
-    const std::uint16_t c = sprite.ring[i];
-    sprite.rim_add[i] = static_cast<std::uint8_t>(Div255(c * channel[i % 4]));
-    sprite.rim_keep[i] = static_cast<std::uint8_t>(255 - Div255(c * alpha));
-  }
-  sprite.rim_argb = rim_argb;
-}
-
-}  // namespace
-
-const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy,
-                                 std::uint32_t rim_argb) {
+const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
+  assert(radius_q > 0 && outline_q >= 0);
   if (bytes_ > budget_) {
-    shapes_.clear();
-    last_key_ = ~std::uint64_t(0);
-    last_shape_ = nullptr;
+    by_radius_.clear();
     bytes_ = 0;
+    ++generation_;
   }
-  const std::uint64_t key =
-      (std::uint64_t(std::uint32_t(radius_q)) << 32) | std::uint32_t(outline_q);
-  // Batches mostly share one radius: skip the hash lookup for a run of equal shapes.
-  if (key != last_key_) {
-    auto [it, inserted] = shapes_.try_emplace(key);
-    if (inserted) bytes_ += it->second.offsets.size() * sizeof(DotSprite);
-    last_shape_ = &it->second;
-    last_key_ = key;
+  Shape* shape = const_cast<Shape*>(find(radius_q, outline_q));
+  if (!shape) {
+    if (std::size_t(radius_q) >= by_radius_.size()) by_radius_.resize(radius_q + 1);
+    shape = by_radius_[radius_q]
+                .emplace_back(Outlined{outline_q, std::make_unique<Shape>()})
+                .shape.get();
+    bytes_ += shape->offsets.size() * sizeof(DotSprite);
   }
-  DotSprite& sprite = last_shape_->offsets[sy * kDotSubpixels + sx];
+  DotSprite& sprite = shape->offsets[sy * kDotSubpixels + sx];
   if (sprite.size == 0) {
     sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
     bytes_ += sprite.fill.size() + sprite.ring.size() + sprite.spans.size() * sizeof(SpriteSpan);
-  }
-  if (!sprite.ring.empty() && (sprite.rim_add.empty() || sprite.rim_argb != rim_argb)) {
-    if (sprite.rim_add.empty()) bytes_ += 2 * sprite.ring.size();
-    BuildRimTables(sprite, rim_argb);
   }
   return sprite;
 }

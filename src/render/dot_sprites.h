@@ -3,7 +3,7 @@
 // cached, so that drawing a dot is one 8-bit blend per pixel instead of a Cairo path fill.
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 namespace warpreel {
@@ -24,23 +24,19 @@ struct SpriteSpan {
   int begin = 0, end = 0;
 };
 
-/// The 8-bit coverage of one dot shape at one subpixel offset. Each pixel's coverage is stored
-/// four times, once per byte of the ARGB32 pixel it blends into, so the blend runs byte-wise.
+/// The 8-bit coverage of one dot shape at one subpixel offset, a byte per pixel: the blitter
+/// spreads it over the four bytes of the ARGB32 pixel it blends into. (Stored four times per
+/// pixel, with the rim's blend tabled, the sprites of dots with continuous radii took 4-6 times
+/// the memory, far more than the cache, and the blend waited on its loads.)
 /// The dot's centre lies in pixel (reach, reach); pixels past size in a row have coverage 0.
 struct DotSprite {
   int size = 0;  ///< width and height of the covered square, px
   int reach = 0;
   int pitch = 0;                   ///< pixels per stored row: size rounded up to kDotChunk
-  std::vector<std::uint8_t> fill;  ///< the disc of the dot's radius, 4 * pitch * size bytes
+  std::vector<std::uint8_t> fill;  ///< the disc of the dot's radius, pitch * size bytes
   std::vector<std::uint8_t>
       ring;                       ///< the rim, an annulus centred on the disc's edge; empty if none
   std::vector<SpriteSpan> spans;  ///< per row, the chunks where fill or ring is not zero
-  /// The rim's blend with one colour, per byte as ring is stored: what the rim adds,
-  /// Div255(ring x channel), and the share of what lies under it that stays, 255 -
-  /// Div255(ring x alpha). All dots of a batch share the rim's colour, so the blitter looks
-  /// these up instead of multiplying. For rim_argb (premultiplied ARGB32); empty without a rim.
-  std::vector<std::uint8_t> rim_add, rim_keep;
-  std::uint32_t rim_argb = 0;
 };
 
 /// Builds the sprite of a disc of radius radius_q and a rim of width outline_q (both in
@@ -55,9 +51,20 @@ class DotSprites {
   /// for dots sized by weight, build many shapes). Sprites are pure functions of their key, so
   /// starting over never changes a pixel, only the time to draw.
   explicit DotSprites(std::size_t budget_bytes = std::size_t(64) << 20) : budget_(budget_bytes) {}
-  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use, with its
-  /// rim tables for rim_argb. The reference stays valid until the next call.
-  const DotSprite& get(int radius_q, int outline_q, int sx, int sy, std::uint32_t rim_argb = 0);
+  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built on first use. The
+  /// reference stays valid until the cache starts over, which only a later call can do: while
+  /// generation() is unchanged.
+  const DotSprite& get(int radius_q, int outline_q, int sx, int sy);
+  /// Where get() with these arguments will find the sprite, if its shape is known already
+  /// (nullptr if not), built or not: for a caller that knows its next sprites a few dots ahead
+  /// and fetches their headers. (The caller prefetches: GCC takes a function that only
+  /// prefetches for one without effects and drops its calls.)
+  const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
+    const Shape* shape = find(radius_q, outline_q);
+    return shape ? &shape->offsets[sy * kDotSubpixels + sx] : nullptr;
+  }
+  /// Counts the times the cache started over.
+  std::uint64_t generation() const { return generation_; }
   /// Bytes held by built sprites.
   std::size_t bytes() const { return bytes_; }
 
@@ -66,11 +73,25 @@ class DotSprites {
   struct Shape {
     std::vector<DotSprite> offsets = std::vector<DotSprite>(kDotSubpixels * kDotSubpixels);
   };
-  std::unordered_map<std::uint64_t, Shape> shapes_;
-  std::uint64_t last_key_ = ~std::uint64_t(0);
-  Shape* last_shape_ = nullptr;
+  /// The shapes of one radius, one per rim width (a scene has one or two: plain and
+  /// emphasised dots).
+  struct Outlined {
+    int outline_q;
+    std::unique_ptr<Shape> shape;
+  };
+  const Shape* find(int radius_q, int outline_q) const {
+    if (radius_q < 0 || std::size_t(radius_q) >= by_radius_.size()) return nullptr;
+    for (const Outlined& o : by_radius_[radius_q])
+      if (o.outline_q == outline_q) return o.shape.get();
+    return nullptr;
+  }
+  /// Indexed by radius_q (at most kMaxDotRadius * kDotSubpixels for the blitter's dots): dots
+  /// sized by weight have nearly all their own radius, and a hash lookup per dot cost more
+  /// than this array's.
+  std::vector<std::vector<Outlined>> by_radius_;
   std::size_t budget_;
   std::size_t bytes_ = 0;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace warpreel
