@@ -287,6 +287,7 @@ const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
     std::vector<Vec3> samples;
     StagePoints points;
     bool rolls = false;  ///< points.roll_targets are these points'
+    bool by_density = false;
   };
   thread_local std::vector<std::unique_ptr<Live>> live;
   std::erase_if(live, [&](const auto& e) { return e->composer != serial_; });
@@ -296,10 +297,23 @@ const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
     if (it == live.end()) it = live.insert(it, std::make_unique<Live>());
     Live& e = **it;
     e.composer = serial_, e.p = p, e.k = k, e.params = params, e.rolls = false;
-    SampleStage(stage, params, cache_->points(), e.samples);
-    PreparePoints(stage, params, e.samples, e.points);
-    if (by_density)
-      PrepareLogDensities(RelativeDensities(stage, params, cache_->points()), e.points);
+    e.by_density = by_density;
+    // Another panel showing the same warp with the same keys at the same time (ggx's side view
+    // and view from above) has worked out the same points this frame: copied, not sampled again
+    const auto twin = std::find_if(live.begin(), live.end(), [&](const auto& o) {
+      if (o.get() == &e || o->composer != serial_ || o->by_density != by_density) return false;
+      const Stage& other = scene.panels[o->p].stages[o->k];
+      return other.warp == stage.warp && other.precision == stage.precision &&
+             other.integrand == stage.integrand && SameBits(o->params, params);
+    });
+    if (twin != live.end()) {
+      e.samples = (*twin)->samples, e.points = (*twin)->points, e.rolls = (*twin)->rolls;
+    } else {
+      SampleStage(stage, params, cache_->points(), e.samples);
+      PreparePoints(stage, params, e.samples, e.points);
+      if (by_density)
+        PrepareLogDensities(RelativeDensities(stage, params, cache_->points()), e.points);
+    }
   }
   Live& e = **it;
   // The targets' angles only for a move into the stage (a keyframed hold changes them every
