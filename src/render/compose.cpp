@@ -360,7 +360,10 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   DrawDomainOutline(b, pb, camera, 1, px, guides_b);
   if (state.a != state.b) DrawDomainOutline(a, pa, camera, 1, px, guides_a);
   const bool same_guides = state.a == state.b || guides_a.items == guides_b.items;
-  const bool still = !IsSpatial(a.warp->domain()) && !IsSpatial(b.warp->domain());
+  // A 3D stage held without an orbit (a view from above) is seen from a camera that does not move
+  // either
+  const bool still = (!IsSpatial(a.warp->domain()) && !IsSpatial(b.warp->domain())) ||
+                     (state.a == state.b && view.orbit_deg_per_s == 0);
   const auto add_guides = [&](DrawList& guides, float alpha) {
     if (alpha <= 0.004f) return;  // as DrawDomainOutline skips a faded-out outline
     for (DrawItem& item : guides.items) {
