@@ -36,6 +36,22 @@ DrawList Transparent(int w, int h) {
   return list;
 }
 
+/// line stroked by Cairo straight onto a copy of frame cleared to its background.
+Image CairoStroke(const Image& frame, const Polyline& line) {
+  Image theirs = frame;
+  for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
+    std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
+  cairo_surface_t* surface = cairo_image_surface_create_for_data(
+      theirs.pixels.data(), CAIRO_FORMAT_ARGB32, theirs.width, theirs.height, theirs.stride);
+  cairo_t* cr = cairo_create(surface);
+  TracePolyline(cr, line);
+  SetSourceColor(cr, line.color);
+  cairo_stroke(cr);
+  cairo_destroy(cr);
+  cairo_surface_destroy(surface);
+  return theirs;
+}
+
 DrawList OneDot(Vec2f p, float r, float outline = 0) {
   DrawList list = Transparent(64, 48);
   DotBatch batch;
@@ -455,18 +471,7 @@ TEST_CASE("lines drawn through coverage masks match Cairo's own stroke", "[rende
     list.items.push_back(line);
     Rasterizer raster;
     const Image& ours = raster.draw(list);
-    // Cairo straight onto a surface cleared to the same background
-    Image theirs = ours;
-    for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
-      std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
-    cairo_surface_t* surface = cairo_image_surface_create_for_data(
-        theirs.pixels.data(), CAIRO_FORMAT_ARGB32, theirs.width, theirs.height, theirs.stride);
-    cairo_t* cr = cairo_create(surface);
-    TracePolyline(cr, line);
-    SetSourceColor(cr, line.color);
-    cairo_stroke(cr);
-    cairo_destroy(cr);
-    cairo_surface_destroy(surface);
+    const Image theirs = CairoStroke(ours, line);
     int worst = 0, inked = 0;
     for (std::size_t i = 0; i < ours.pixels.size(); i += 4) {
       std::uint32_t p;
@@ -570,17 +575,7 @@ TEST_CASE("moving lines keep the ink and place of Cairo's stroke", "[render]") {
     list.items.push_back(line);
     Rasterizer raster;
     const Image& ours = raster.draw(list);
-    Image theirs = ours;
-    for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
-      std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
-    cairo_surface_t* surface = cairo_image_surface_create_for_data(
-        theirs.pixels.data(), CAIRO_FORMAT_ARGB32, theirs.width, theirs.height, theirs.stride);
-    cairo_t* cr = cairo_create(surface);
-    TracePolyline(cr, line);
-    SetSourceColor(cr, line.color);
-    cairo_stroke(cr);
-    cairo_destroy(cr);
-    cairo_surface_destroy(surface);
+    const Image theirs = CairoStroke(ours, line);
     // Ink: how far each pixel's green moved from the background's, summed; and the worst pixel
     const int background = ours.pixels[1];
     double ink_ours = 0, ink_theirs = 0;
