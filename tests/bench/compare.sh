@@ -199,25 +199,24 @@ fi
 
 # 4. GIF, still, memory ------------------------------------------------------------------------
 if [[ $SCENES_ONLY != 1 ]]; then
-echo "== GIF 480p15 and the 10k-point still"
-hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/misc.csv" \
-  -n gif "$W render $scene --quality draft -o $work/ref.gif --quiet" \
-  -n still "$W stage cosine_hemisphere --stage 3 --set points.count=10000 -o $work/still.png" \
-  -n version "$W --version" | grep -E 'Benchmark|Time'
-read -r gif _ <<< "$(stat_of "$work/misc.csv" gif)"
-read -r still _ <<< "$(stat_of "$work/misc.csv" still)"
-read -r startup _ <<< "$(stat_of "$work/misc.csv" version)"
-gif_mem=$(peak_of "$W" render "$scene" --quality draft -o "$work/ref.gif" --quiet)
-if [[ $QUICK != 1 ]]; then
-  echo "== peak memory at 1080p60: 4 s and 40 s"
-  long=(--set stage.1.hold=5 --set stage.2.transition=12.5 --set stage.2.hold=5 --set stage.3.transition=12.5
-        --set stage.3.hold=5)
-  mem4=${mem_ours[final]}
-  mem40=$(peak_of "$W" render "$scene" --quality final "${long[@]}" -o "$work/long.mp4" --quiet)
-  mem4u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast -o "$work/w.mp4" --quiet)
-  mem40u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast "${long[@]}" -o "$work/long.mp4" --quiet)
-fi
-
+  echo "== GIF 480p15 and the 10k-point still"
+  hyperfine -N --warmup 1 --runs "$RUNS" --export-csv "$work/misc.csv" \
+    -n gif "$W render $scene --quality draft -o $work/ref.gif --quiet" \
+    -n still "$W stage cosine_hemisphere --stage 3 --set points.count=10000 -o $work/still.png" \
+    -n version "$W --version" | grep -E 'Benchmark|Time'
+  read -r gif _ <<< "$(stat_of "$work/misc.csv" gif)"
+  read -r still _ <<< "$(stat_of "$work/misc.csv" still)"
+  read -r startup _ <<< "$(stat_of "$work/misc.csv" version)"
+  gif_mem=$(peak_of "$W" render "$scene" --quality draft -o "$work/ref.gif" --quiet)
+  if [[ $QUICK != 1 ]]; then
+    echo "== peak memory at 1080p60: 4 s and 40 s"
+    long=(--set stage.1.hold=5 --set stage.2.transition=12.5 --set stage.2.hold=5 --set stage.3.transition=12.5
+          --set stage.3.hold=5)
+    mem4=${mem_ours[final]}
+    mem40=$(peak_of "$W" render "$scene" --quality final "${long[@]}" -o "$work/long.mp4" --quiet)
+    mem4u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast -o "$work/w.mp4" --quiet)
+    mem40u=$(peak_of "$W" render "$scene" --quality final --preset ultrafast "${long[@]}" -o "$work/long.mp4" --quiet)
+  fi
 fi
 
 # The tables -------------------------------------------------------------------------------------
@@ -225,50 +224,50 @@ echo
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
 if [[ $SCENES_ONLY != 1 ]]; then
-printf '%-30s %16s %16s %16s %16s %12s\n' "reference scene (mean ± sd s)" "warpreel" "ffmpeg floor" \
-  "ffmpeg, THP on" "matplotlib" "Manim CE*"
-for entry in "${sizes[@]}"; do
-  read -r quality size fps <<< "$entry"
-  manim=$([[ $quality == draft ]] && echo 17.3 || echo 64.6)
-  read -r o os <<< "${ours[$quality]}"
-  read -r f fs <<< "${floor[$quality]}"
-  i="—" && [[ -n ${installed[$quality]:-} ]] && read -r im is <<< "${installed[$quality]}" && i="$im ± $is"
-  p="—" && [[ -n ${peer[$quality]:-} ]] && read -r pm ps <<< "${peer[$quality]}" && p="$pm ± $ps"
-  printf '%-30s %16s %16s %16s %16s %12s\n' "$size ${fps} fps" "$o ± $os" "$f ± $fs" "$i" "$p" "$manim"
-  printf '%-30s %16s %16s %16s %16s %12s\n' "  peak memory MB" "${mem_ours[$quality]}" "${mem_floor[$quality]}" \
-    "—" "${mem_peer[$quality]:-—}" "$([[ $quality == final ]] && echo 664 || echo —)"
-  printf '%-30s %16s %16s %16s %16s %12s\n' "  time / warpreel's time" "1.00" "$(ratio "$f" "$o")" \
-    "$([[ -n ${im:-} ]] && ratio "$im" "$o" || echo —)" "$([[ -n ${pm:-} ]] && ratio "$pm" "$o" || echo —)" \
-    "$(ratio "$manim" "$o")"
-  unset pm im
-done
-echo "* Manim CE: not installable here (not in Debian, no PyPI access); the issue's numbers, reported, not measured here."
-echo "  'floor' is ffmpeg encoding warpreel's own y4m of the scene with the same settings, with transparent"
-echo "  huge pages off as warpreel runs; 'ffmpeg, THP on' the same as installed. Above 1 in the"
-echo "  last row: warpreel is that many times faster; below 1: slower."
-echo
-printf '%-44s %10s %10s %8s  %-22s %s\n' "target" "warpreel" "reference" "ratio" "target" "met"
-read -r o480 _ <<< "${ours[draft]}"
-row "reference 480p15, whole process" "${o480}s" "—" "—" "≤ 1.0 s" "$(met "$o480" 1.0)"
-if [[ $QUICK != 1 ]]; then
-  read -r o1080 _ <<< "${ours[final]}"
-  read -r f1080 _ <<< "${floor[final]}"
-  r=$(ratio "$o1080" "$f1080")
-  row "reference 1080p60 / ffmpeg floor" "${o1080}s" "${f1080}s" "$r" "≤ 1.10" "$(met "$r" 1.10)"
-  row "  median of the rounds' ratios" "" "" "$(round_ratio "$work/ref_final.csv" warpreel floor)" "" ""
-  row "peak memory 1080p60, medium: 4 s | 40 s" "${mem4}MB" "${mem40}MB" "$(ratio "$mem40" "$mem4")" \
-    "≤ 150 MB, ±10%" "$(met "$mem40" 150)"
-  row "  x264 alone at medium (the floor's peak)" "${mem_floor[final]}MB" "—" "—" "" ""
-  row "peak memory 1080p60, ultrafast: 4 s | 40 s" "${mem4u}MB" "${mem40u}MB" "$(ratio "$mem40u" "$mem4u")" \
-    "≤ 150 MB, ±10%" "$(met "$mem40u" 150)"
-fi
-row "GIF 480p15 4 s, whole process" "${gif}s" "—" "—" "≤ 3 s" "$(met "$gif" 3)"
-row "  its peak memory" "${gif_mem}MB" "—" "—" "bounded" ""
-row "stage still 10k points 1080p, whole process" "${still}s" "—" "—" "≤ 0.100 s" "$(met "$still" 0.1)"
-row "  of which process start (warpreel --version)" "${startup}s" "—" "—" "" ""
-printf '%s\n' "${rows[@]}"
-[[ ${#dots_rows[@]} -gt 0 ]] && printf '%s\n' "${dots_rows[@]}"
-echo "(10k dots blitted into a 1080p frame and the SVG frame of 10k dots: warpreel bench, section 5.)"
+  printf '%-30s %16s %16s %16s %16s %12s\n' "reference scene (mean ± sd s)" "warpreel" "ffmpeg floor" \
+    "ffmpeg, THP on" "matplotlib" "Manim CE*"
+  for entry in "${sizes[@]}"; do
+    read -r quality size fps <<< "$entry"
+    manim=$([[ $quality == draft ]] && echo 17.3 || echo 64.6)
+    read -r o os <<< "${ours[$quality]}"
+    read -r f fs <<< "${floor[$quality]}"
+    i="—" && [[ -n ${installed[$quality]:-} ]] && read -r im is <<< "${installed[$quality]}" && i="$im ± $is"
+    p="—" && [[ -n ${peer[$quality]:-} ]] && read -r pm ps <<< "${peer[$quality]}" && p="$pm ± $ps"
+    printf '%-30s %16s %16s %16s %16s %12s\n' "$size ${fps} fps" "$o ± $os" "$f ± $fs" "$i" "$p" "$manim"
+    printf '%-30s %16s %16s %16s %16s %12s\n' "  peak memory MB" "${mem_ours[$quality]}" "${mem_floor[$quality]}" \
+      "—" "${mem_peer[$quality]:-—}" "$([[ $quality == final ]] && echo 664 || echo —)"
+    printf '%-30s %16s %16s %16s %16s %12s\n' "  time / warpreel's time" "1.00" "$(ratio "$f" "$o")" \
+      "$([[ -n ${im:-} ]] && ratio "$im" "$o" || echo —)" "$([[ -n ${pm:-} ]] && ratio "$pm" "$o" || echo —)" \
+      "$(ratio "$manim" "$o")"
+    unset pm im
+  done
+  echo "* Manim CE: not installable here (not in Debian, no PyPI access); the issue's numbers, reported, not measured here."
+  echo "  'floor' is ffmpeg encoding warpreel's own y4m of the scene with the same settings, with transparent"
+  echo "  huge pages off as warpreel runs; 'ffmpeg, THP on' the same as installed. Above 1 in the"
+  echo "  last row: warpreel is that many times faster; below 1: slower."
+  echo
+  printf '%-44s %10s %10s %8s  %-22s %s\n' "target" "warpreel" "reference" "ratio" "target" "met"
+  read -r o480 _ <<< "${ours[draft]}"
+  row "reference 480p15, whole process" "${o480}s" "—" "—" "≤ 1.0 s" "$(met "$o480" 1.0)"
+  if [[ $QUICK != 1 ]]; then
+    read -r o1080 _ <<< "${ours[final]}"
+    read -r f1080 _ <<< "${floor[final]}"
+    r=$(ratio "$o1080" "$f1080")
+    row "reference 1080p60 / ffmpeg floor" "${o1080}s" "${f1080}s" "$r" "≤ 1.10" "$(met "$r" 1.10)"
+    row "  median of the rounds' ratios" "" "" "$(round_ratio "$work/ref_final.csv" warpreel floor)" "" ""
+    row "peak memory 1080p60, medium: 4 s | 40 s" "${mem4}MB" "${mem40}MB" "$(ratio "$mem40" "$mem4")" \
+      "≤ 150 MB, ±10%" "$(met "$mem40" 150)"
+    row "  x264 alone at medium (the floor's peak)" "${mem_floor[final]}MB" "—" "—" "" ""
+    row "peak memory 1080p60, ultrafast: 4 s | 40 s" "${mem4u}MB" "${mem40u}MB" "$(ratio "$mem40u" "$mem4u")" \
+      "≤ 150 MB, ±10%" "$(met "$mem40u" 150)"
+  fi
+  row "GIF 480p15 4 s, whole process" "${gif}s" "—" "—" "≤ 3 s" "$(met "$gif" 3)"
+  row "  its peak memory" "${gif_mem}MB" "—" "—" "bounded" ""
+  row "stage still 10k points 1080p, whole process" "${still}s" "—" "—" "≤ 0.100 s" "$(met "$still" 0.1)"
+  row "  of which process start (warpreel --version)" "${startup}s" "—" "—" "" ""
+  printf '%s\n' "${rows[@]}"
+  [[ ${#dots_rows[@]} -gt 0 ]] && printf '%s\n' "${dots_rows[@]}"
+  echo "(10k dots blitted into a 1080p frame and the SVG frame of 10k dots: warpreel bench, section 5.)"
 fi
 if [[ ${#scene_rows[@]} -gt 0 ]]; then
   echo
