@@ -18,7 +18,8 @@ inline float Overlap(float d, float h) {
 
 }  // namespace
 
-void LineRaster::cover(const Piece& piece, float hw, int width, int height) {
+void LineRaster::cover(const Piece& piece, float hw) {
+  const int width = width_, height = height_;
   const Vec2f a = piece.a, dir = piece.b - piece.a;
   const float length = std::sqrt(dir.x * dir.x + dir.y * dir.y);
   if (!(length > 1e-6f)) return;  // a point: its neighbours' rounded ends cover the joint
@@ -117,9 +118,9 @@ void LineRaster::draw(const Polyline& line, Image& image) {
   if (image.width != width_ || image.height != height_) {
     width_ = image.width, height_ = image.height;
     columns_ = (width_ + Damage::kTileWidth - 1) / Damage::kTileWidth;
-    rows_ = (height_ + Damage::kTileHeight - 1) / Damage::kTileHeight;
+    const int rows = (height_ + Damage::kTileHeight - 1) / Damage::kTileHeight;
     mask_.assign(std::size_t(width_) * height_, 0);
-    tiles_.assign(std::size_t(columns_) * rows_, 0);
+    tiles_.assign(std::size_t(columns_) * rows, 0);
   }
 
   // The path's segments cut into pieces: one per segment, or the dashes' parts of each
@@ -152,7 +153,7 @@ void LineRaster::draw(const Polyline& line, Image& image) {
     }
   }
   const float half_width = 0.5f * line.width;
-  for (const Piece& piece : pieces_) cover(piece, half_width, width_, height_);
+  for (const Piece& piece : pieces_) cover(piece, half_width);
   blend(argb, image);
 }
 

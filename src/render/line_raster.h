@@ -32,14 +32,14 @@ class LineRaster {
     Vec2f a, b;
     bool cap_start = false, cap_end = false;
   };
-  void cover(const Piece& piece, float half_width, int width, int height);
+  void cover(const Piece& piece, float half_width);
   void blend(std::uint32_t argb, Image& image);
 
   std::vector<Piece> pieces_;
-  std::vector<std::uint8_t> mask_;   ///< the frame's coverage, zero outside draw()
-  std::vector<std::uint8_t> tiles_;  ///< Damage-sized tiles touched by the current line
-  std::vector<int> touched_;         ///< their indices, in the order first touched
-  int width_ = 0, height_ = 0, columns_ = 0, rows_ = 0;
+  std::vector<std::uint8_t> mask_;            ///< the frame's coverage, zero outside draw()
+  std::vector<std::uint8_t> tiles_;           ///< Damage-sized tiles touched by the current line
+  std::vector<int> touched_;                  ///< their indices, in the order first touched
+  int width_ = 0, height_ = 0, columns_ = 0;  ///< the frame, and its tiles per row
 };
 
 }  // namespace warpreel

@@ -160,22 +160,14 @@ struct Rasterizer::Impl {
       image.damage.mark(x0, y0, x1, y1, 1);  // antialiased edges
     }
     if (!HasStroke(line)) return;  // the SVG writer skips the same lines
-    // Whether a line goes through a mask depends on the line alone, never on the frames drawn
-    // before, so the pixels do not depend on which thread drew what
-    if (line.still) {
-      cairo_surface_flush(surface.get());
-      const bool masked = strokes.draw(line, image);
-      cairo_surface_mark_dirty(surface.get());
-      if (masked) return;
-    }
-    if (!line.still) {
-      // A moving line: drawn by our own code, far cheaper than Cairo's scan conversion
-      cairo_surface_flush(surface.get());
-      lines.draw(line, image);
-      cairo_surface_mark_dirty(surface.get());
-      return;
-    }
-    DrawPolyline(cr.get(), line, image.damage);  // a still line across much of the frame
+    // Which way a line is drawn depends on the line alone, never on the frames drawn before, so
+    // the pixels do not depend on which thread drew what: a moving line by our own code, far
+    // cheaper than Cairo's scan conversion; a still one through its cached Cairo mask, or by Cairo
+    // straight onto the frame when it is too large for a mask
+    cairo_surface_flush(surface.get());
+    const bool done = line.still ? strokes.draw(line, image) : (lines.draw(line, image), true);
+    cairo_surface_mark_dirty(surface.get());
+    if (!done) DrawPolyline(cr.get(), line, image.damage);
   }
   void draw(const Rect& rect) { DrawRect(cr.get(), rect, image.damage); }
   void draw(const Text& t) {
