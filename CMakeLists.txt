@@ -65,8 +65,10 @@ file(GLOB_RECURSE WARPREEL_ENGINE_SOURCES CONFIGURE_DEPENDS
 add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN_CPP}
   src/encode/loader.cpp src/encode/names.cpp)
 # The line rasterizer's per-pixel loop takes square roots of sums of squares, never negative: without
-# errno to set, it compiles to vector code
-set_source_files_properties(src/render/line_raster.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# errno to set, it compiles to vector code; without fused multiply-adds its AVX-512 row gives the
+# portable row's bytes
+set_source_files_properties(src/render/line_raster.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 target_include_directories(warpreel_engine PUBLIC src)
 target_link_libraries(warpreel_engine
   PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS}

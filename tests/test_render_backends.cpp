@@ -14,6 +14,7 @@
 #include "render/blend_avx512.h"
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
+#include "render/line_raster.h"
 #include "render/raster.h"
 #include "render/raster_color.h"
 #include "render/raster_text.h"
@@ -540,6 +541,37 @@ TEST_CASE("the AVX-512 and the portable mask blend give the same pixels and dama
   CHECK(one.damage.dirty(230 / Damage::kTileWidth, 100 / Damage::kTileHeight));
   CHECK_FALSE(one.damage.dirty(150 / Damage::kTileWidth, 100 / Damage::kTileHeight));
   CHECK_FALSE(one.damage.dirty(75 / Damage::kTileWidth, 24 / Damage::kTileHeight));  // a corner
+}
+
+TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[render]") {
+  // Random polylines of short and long pieces, steep and shallow, thin and wide, dashed or not,
+  // open and closed, some leaving the frame; rows of 1 to 16 and more pixels
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0, 1);
+  Image fast{300, 200, 1200, std::vector<std::uint8_t>(1200 * 200), {}};
+  for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
+    fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
+  const Image background = fast;
+  Image portable = fast;
+  LineRaster a, b;
+  for (int i = 0; i < 200; ++i) {
+    Polyline line;
+    line.width = 0.3f + 6 * u(rng);
+    line.color = {u(rng), u(rng), u(rng), 0.2f + 0.8f * u(rng)};
+    line.closed = i % 3 == 0;
+    line.dash = i % 4 == 0 ? 1 + 6 * u(rng) : 0;
+    Vec2f p(u(rng) * 340 - 20, u(rng) * 240 - 20);
+    const float step = i % 2 ? 2 + 6 * u(rng) : 10 + 120 * u(rng);
+    for (int k = 0; k < 2 + i % 9; ++k) {
+      line.points.push_back(p);
+      const float angle = 2 * kPi * u(rng);
+      p += step * Vec2f(std::cos(angle), std::sin(angle));
+    }
+    a.draw(line, fast);
+    b.draw(line, portable, true);
+  }
+  CHECK(fast.pixels != background.pixels);
+  CHECK(fast.pixels == portable.pixels);
 }
 
 TEST_CASE("moving lines keep the ink and place of Cairo's stroke", "[render]") {

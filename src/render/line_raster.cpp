@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
+#include "pixels/cpu.h"
 #include "render/raster_color.h"
 #include "render/stroke_masks.h"
 
@@ -16,9 +20,86 @@ inline float Overlap(float d, float h) {
   return std::max(0.0f, std::min(d + 0.5f, h) - std::max(d - 0.5f, -h));
 }
 
+/// What the coverage of a row's pixels takes of its piece (see LineRaster::cover).
+struct RowOfPiece {
+  float ax, tx, nx;    ///< the piece's start's x, its direction's and its normal's x
+  float s_row, d_row;  ///< the row's centre's share of along and across
+  float length;        ///< of the piece
+  float round_start, round_end, start_off, end_off;  ///< its ends, rounded or cut
+  float hw;                                          ///< half the line's width
+};
+
+/// Coverage of one pixel of the row, centre x + 1/2: its box's overlap with the band across
+/// the piece, times its share along it (cut ends), with the distance past a rounded end.
+inline float CoverageAt(const RowOfPiece& r, int x) {
+  const float vx = x + 0.5f - r.ax;
+  const float s = vx * r.tx + r.s_row, across = vx * r.nx + r.d_row;
+  const float past = std::min(s, 0.0f) * r.round_start + std::max(s - r.length, 0.0f) * r.round_end;
+  const float d = std::sqrt(across * across + past * past);
+  const float along =
+      std::max(0.0f, std::min(1.0f, std::min(s + r.start_off, r.length - s + r.end_off)));
+  return Overlap(d, r.hw) * along;
+}
+
+/// Raises row[col0..col1] to the pixels' coverage of the piece, one pixel at a time.
+void CoverRow(const RowOfPiece& r, std::uint8_t* row, int col0, int col1) {
+  for (int x = col0; x <= col1; ++x) {
+    const auto c = static_cast<std::uint8_t>(static_cast<int>(CoverageAt(r, x) * 255.0f + 0.5f));
+    row[x] = std::max(row[x], c);
+  }
+}
+
+#if defined(__x86_64__)
+// GCC 12's float intrinsics start from _mm512_undefined_ps(), which -Wmaybe-uninitialized takes
+// for a read of an uninitialised value (GCC bug 105593)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// CoverRow on 16 pixels at a time: the same float operations in the same order (no fused
+/// multiply-adds: the file is compiled with -ffp-contract=off), so the same bytes.
+WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int col0, int col1) {
+  const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1);
+  const __m512 ax = _mm512_set1_ps(r.ax), tx = _mm512_set1_ps(r.tx), nx = _mm512_set1_ps(r.nx);
+  const __m512 s_row = _mm512_set1_ps(r.s_row), d_row = _mm512_set1_ps(r.d_row);
+  const __m512 length = _mm512_set1_ps(r.length), hw = _mm512_set1_ps(r.hw),
+               minus_hw = _mm512_set1_ps(-r.hw);
+  const __m512 round_start = _mm512_set1_ps(r.round_start), round_end = _mm512_set1_ps(r.round_end);
+  const __m512 start_off = _mm512_set1_ps(r.start_off), end_off = _mm512_set1_ps(r.end_off);
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  // std::min(a, b) is b < a ? b : a and std::max(a, b) is a < b ? b : a; min_ps(a, b) and
+  // max_ps(a, b) return b unless a is strictly less (greater), which differs only in the sign
+  // of a zero, and no zero's sign reaches a byte here
+  for (int x = col0; x <= col1; x += 16) {
+    const int count = std::min(16, col1 + 1 - x);
+    const __mmask16 live = static_cast<__mmask16>((1u << count) - 1);
+    const __m512 xf = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(x), lanes));
+    const __m512 vx = _mm512_sub_ps(_mm512_add_ps(xf, half), ax);
+    const __m512 s = _mm512_add_ps(_mm512_mul_ps(vx, tx), s_row);
+    const __m512 across = _mm512_add_ps(_mm512_mul_ps(vx, nx), d_row);
+    const __m512 past =
+        _mm512_add_ps(_mm512_mul_ps(_mm512_min_ps(s, zero), round_start),
+                      _mm512_mul_ps(_mm512_max_ps(_mm512_sub_ps(s, length), zero), round_end));
+    const __m512 d =
+        _mm512_sqrt_ps(_mm512_add_ps(_mm512_mul_ps(across, across), _mm512_mul_ps(past, past)));
+    const __m512 along = _mm512_max_ps(
+        zero, _mm512_min_ps(one, _mm512_min_ps(_mm512_add_ps(s, start_off),
+                                               _mm512_add_ps(_mm512_sub_ps(length, s), end_off))));
+    const __m512 overlap =
+        _mm512_max_ps(zero, _mm512_sub_ps(_mm512_min_ps(_mm512_add_ps(d, half), hw),
+                                          _mm512_max_ps(_mm512_sub_ps(d, half), minus_hw)));
+    const __m512 coverage = _mm512_mul_ps(overlap, along);
+    const __m512i c =
+        _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(coverage, _mm512_set1_ps(255.0f)), half));
+    const __m128i bytes = _mm512_cvtepi32_epi8(c);
+    const __m128i old = _mm_maskz_loadu_epi8(live, row + x);
+    _mm_mask_storeu_epi8(row + x, live, _mm_max_epu8(old, bytes));
+  }
+}
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
-void LineRaster::cover(const Piece& piece, float hw) {
+void LineRaster::cover(const Piece& piece, float hw, bool portable) {
   const int width = width_, height = height_;
   const Vec2f a = piece.a, dir = piece.b - piece.a;
   const float length = std::sqrt(dir.x * dir.x + dir.y * dir.y);
@@ -61,19 +142,15 @@ void LineRaster::cover(const Piece& piece, float hw) {
         short_piece ? box1 : std::min(width - 1, static_cast<int>(std::ceil(x_hi + reach)));
     if (col0 > col1) continue;
     std::uint8_t* row = mask_.data() + std::size_t(y) * width;
-    const float vy = yc - a.y, s_row = vy * t.y, d_row = vy * n.y;
-    for (int x = col0; x <= col1; ++x) {
-      const float vx = x + 0.5f - a.x;
-      const float s = vx * t.x + s_row, across = vx * n.x + d_row;
-      const float past = std::min(s, 0.0f) * round_start + std::max(s - length, 0.0f) * round_end;
-      const float d = std::sqrt(across * across + past * past);
-      const float along =
-          std::max(0.0f, std::min(1.0f, std::min(s + start_off, length - s + end_off)));
-      const float coverage =
-          std::max(0.0f, std::min(d + 0.5f, hw) - std::max(d - 0.5f, -hw)) * along;
-      const auto c = static_cast<std::uint8_t>(static_cast<int>(coverage * 255.0f + 0.5f));
-      row[x] = std::max(row[x], c);
-    }
+    const float vy = yc - a.y;
+    const RowOfPiece r{a.x,         t.x,       n.x,       vy * t.y, vy * n.y, length,
+                       round_start, round_end, start_off, end_off,  hw};
+#if defined(__x86_64__)
+    if (!portable && cpu::HasAvx512())
+      CoverRowAvx512(r, row, col0, col1);
+    else
+#endif
+      CoverRow(r, row, col0, col1);
     // The tiles the row's columns lie in (a few may stay bare: blend skips those)
     const int tile_row = (y / Damage::kTileHeight) * columns_;
     for (int c = col0 / Damage::kTileWidth; c <= col1 / Damage::kTileWidth; ++c)
@@ -111,7 +188,7 @@ void LineRaster::blend(std::uint32_t argb, Image& image) {
   touched_.clear();
 }
 
-void LineRaster::draw(const Polyline& line, Image& image) {
+void LineRaster::draw(const Polyline& line, Image& image, bool portable) {
   if (!HasStroke(line)) return;
   const std::uint32_t argb = PremultipliedArgb(line.color);
   if (argb >> 24 == 0) return;
@@ -153,7 +230,7 @@ void LineRaster::draw(const Polyline& line, Image& image) {
     }
   }
   const float half_width = 0.5f * line.width;
-  for (const Piece& piece : pieces_) cover(piece, half_width);
+  for (const Piece& piece : pieces_) cover(piece, half_width, portable);
   blend(argb, image);
 }
 

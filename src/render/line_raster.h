@@ -22,8 +22,9 @@ namespace warpreel {
 class LineRaster {
  public:
   /// Draws line's stroke (HasStroke) onto image, marking the tiles it touches in image.damage.
-  /// Pixels drawn are those of a fresh drawing whatever the raster drew before.
-  void draw(const Polyline& line, Image& image);
+  /// Pixels drawn are those of a fresh drawing whatever the raster drew before, and the same
+  /// with portable (no vector instructions; for tests) as without.
+  void draw(const Polyline& line, Image& image, bool portable = false);
 
  private:
   /// One straight piece of a stroke; cap_start and cap_end cut the band square at its ends (a
@@ -32,7 +33,7 @@ class LineRaster {
     Vec2f a, b;
     bool cap_start = false, cap_end = false;
   };
-  void cover(const Piece& piece, float half_width);
+  void cover(const Piece& piece, float half_width, bool portable);
   void blend(std::uint32_t argb, Image& image);
 
   std::vector<Piece> pieces_;
