@@ -37,8 +37,9 @@ DrawList Transparent(int w, int h) {
   return list;
 }
 
-/// line stroked by Cairo straight onto a copy of frame cleared to its background.
-Image CairoStroke(const Image& frame, const Polyline& line) {
+/// line stroked (or, with fill, filled) by Cairo straight onto a copy of frame cleared to its
+/// background.
+Image CairoStroke(const Image& frame, const Polyline& line, bool fill = false) {
   Image theirs = frame;
   for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
     std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
@@ -46,8 +47,8 @@ Image CairoStroke(const Image& frame, const Polyline& line) {
       theirs.pixels.data(), CAIRO_FORMAT_ARGB32, theirs.width, theirs.height, theirs.stride);
   cairo_t* cr = cairo_create(surface);
   TracePolyline(cr, line);
-  SetSourceColor(cr, line.color);
-  cairo_stroke(cr);
+  SetSourceColor(cr, fill ? line.fill : line.color);
+  fill ? cairo_fill(cr) : cairo_stroke(cr);
   cairo_destroy(cr);
   cairo_surface_destroy(surface);
   return theirs;
@@ -572,6 +573,68 @@ TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[
   }
   CHECK(fast.pixels != background.pixels);
   CHECK(fast.pixels == portable.pixels);
+}
+
+TEST_CASE("shapes filled by the raster keep the area and edges of Cairo's fill", "[render]") {
+  // A warped grid's shaded cell (24 points, curved edges), a thin sliver, a concave star, a shape
+  // across the frame's left and bottom edges, one wider than the frame, a tiny one inside a pixel
+  std::vector<Polyline> shapes;
+  const auto shape_of = [](std::vector<Vec2f> points) {
+    Polyline shape;
+    shape.points = std::move(points);
+    return shape;
+  };
+  Polyline cell;
+  for (int e = 0; e < 4; ++e)
+    for (int k = 0; k < 6; ++k) {
+      const float t = k / 6.0f;
+      const Vec2f corners[5] = {{100, 100}, {160, 96}, {170, 150}, {95, 160}, {100, 100}};
+      const Vec2f p = corners[e] + (corners[e + 1] - corners[e]) * t;
+      cell.points.push_back(p + Vec2f(4 * std::sin(p.y / 9), 3 * std::cos(p.x / 11)));
+    }
+  shapes.push_back(cell);
+  shapes.push_back(shape_of({{200, 20}, {420, 31.5f}, {200, 22.3f}}));
+  Polyline star;
+  for (int i = 0; i < 10; ++i)
+    star.points.push_back(Vec2f(300, 150) + (i % 2 ? 30.0f : 80.0f) * Vec2f(std::cos(kPi * i / 5),
+                                                                            std::sin(kPi * i / 5)));
+  shapes.push_back(star);
+  shapes.push_back(shape_of({{-40.3f, 180}, {60, 170.2f}, {80.7f, 260}, {-10, 230}}));
+  shapes.push_back(shape_of({{-100, 40}, {600, 60.5f}, {580, 90}, {-90, 80}}));
+  shapes.push_back(shape_of({{250.2f, 230.1f}, {250.8f, 230.3f}, {250.4f, 230.9f}}));
+  for (Polyline& shape : shapes) {
+    shape.width = 0, shape.closed = true;
+    shape.fill = {0.9f, 0.6f, 0.3f, 0.45f};
+    DrawList list;
+    list.width = 480;
+    list.height = 250;
+    list.items.push_back(shape);
+    Rasterizer raster;
+    const Image ours = raster.draw(list);
+    const Image theirs = CairoStroke(ours, shape, /*fill=*/true);
+    const int background = ours.pixels[1];
+    double ink_ours = 0, ink_theirs = 0;
+    int worst = 0;
+    for (std::size_t i = 0; i < ours.pixels.size(); ++i) {
+      if (i % 4 == 1)
+        ink_ours += ours.pixels[i] - background, ink_theirs += theirs.pixels[i] - background;
+      worst = std::max(worst, std::abs(int(ours.pixels[i]) - int(theirs.pixels[i])));
+    }
+    INFO("shape of " << shape.points.size() << " points starting at " << shape.points[0].x << ", "
+                     << shape.points[0].y << ": ink " << ink_ours << " against Cairo's "
+                     << ink_theirs << ", worst channel " << worst);
+    CHECK(ink_theirs > 10);
+    CHECK(std::abs(ink_ours - ink_theirs) <= 0.01 * ink_theirs + 2);
+    // Cairo samples a pixel on a grid, ours is its exact area: a few levels apart at the edges
+    CHECK(worst <= 8);
+    // The tiles it marked are the ones the next frame clears: nothing of it stays behind
+    list.items.clear();
+    const Image& next = raster.draw(list);
+    int left_behind = 0;
+    for (std::size_t i = 0; i < next.pixels.size(); i += 4)
+      left_behind += std::memcmp(&next.pixels[i], &next.damage.background, 4) != 0;
+    CHECK(left_behind == 0);
+  }
 }
 
 TEST_CASE("moving lines keep the ink and place of Cairo's stroke", "[render]") {

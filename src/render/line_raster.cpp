@@ -152,10 +152,14 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable) {
 #endif
       CoverRow(r, row, col0, col1);
     // The tiles the row's columns lie in (a few may stay bare: blend skips those)
-    const int tile_row = (y / Damage::kTileHeight) * columns_;
-    for (int c = col0 / Damage::kTileWidth; c <= col1 / Damage::kTileWidth; ++c)
-      if (!tiles_[tile_row + c]) tiles_[tile_row + c] = 1, touched_.push_back(tile_row + c);
+    touch(y, col0, col1);
   }
+}
+
+void LineRaster::touch(int y, int col0, int col1) {
+  const int tile_row = (y / Damage::kTileHeight) * columns_;
+  for (int c = col0 / Damage::kTileWidth; c <= col1 / Damage::kTileWidth; ++c)
+    if (!tiles_[tile_row + c]) tiles_[tile_row + c] = 1, touched_.push_back(tile_row + c);
 }
 
 void LineRaster::blend(std::uint32_t argb, Image& image) {
@@ -188,17 +192,126 @@ void LineRaster::blend(std::uint32_t argb, Image& image) {
   touched_.clear();
 }
 
+void LineRaster::resize(const Image& image) {
+  if (image.width == width_ && image.height == height_) return;
+  width_ = image.width, height_ = image.height;
+  columns_ = (width_ + Damage::kTileWidth - 1) / Damage::kTileWidth;
+  const int rows = (height_ + Damage::kTileHeight - 1) / Damage::kTileHeight;
+  mask_.assign(std::size_t(width_) * height_, 0);
+  tiles_.assign(std::size_t(columns_) * rows, 0);
+}
+
+bool LineRaster::fill(const Polyline& line, Image& image) {
+  if (!HasFill(line)) return true;
+  const std::uint32_t argb = PremultipliedArgb(line.fill);
+  if (argb >> 24 == 0) return true;
+  Vec2f lo = line.points[0], hi = lo;
+  for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  if (hi.x - lo.x > kMaxFillWidth) return false;
+  resize(image);
+  // The shape's rows inside the frame, and its columns whole (a column left of the frame still
+  // counts: the areas accumulate from the shape's left edge)
+  const int row0 = std::max(0, static_cast<int>(std::floor(lo.y)));
+  const int row1 = std::min(height_, static_cast<int>(std::ceil(hi.y)));
+  if (row0 >= row1 || hi.x < 0 || lo.x >= width_) return true;
+  const float left = std::floor(lo.x);
+  const int columns = static_cast<int>(std::ceil(hi.x) - left) + 2;
+  area_.assign(std::size_t(columns) * (row1 - row0), 0.0f);
+  // Each edge adds, to the cells of each row it crosses, the signed area between it and the
+  // cell's right side (the accumulation rasterizer of font-rs, after stb_truetype): a row's
+  // running sum is then the area of the shape in each pixel, exact
+  const std::size_t n = line.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec2f a = line.points[i], b = line.points[(i + 1) % n];
+    if (a.y == b.y) continue;
+    float dir = 1;
+    if (a.y > b.y) std::swap(a, b), dir = -1;
+    const float dxdy = (b.x - a.x) / (b.y - a.y);
+    const float y_top = std::max(a.y, float(row0)), y_end = std::min(b.y, float(row1));
+    if (y_top >= y_end) continue;
+    // (x kept in the shape's columns: rounding must not reach past them)
+    const float x_max = static_cast<float>(columns - 2);
+    float x = std::clamp(a.x + (y_top - a.y) * dxdy - left, 0.0f, x_max);
+    for (int y = static_cast<int>(std::floor(y_top)); y < y_end; ++y) {
+      float* acc = area_.data() + std::size_t(y - row0) * columns;
+      const float dy = std::min(float(y + 1), y_end) - std::max(float(y), y_top);
+      const float x_next = std::clamp(x + dxdy * dy, 0.0f, x_max), d = dy * dir;
+      const float x0 = std::min(x, x_next), x1 = std::max(x, x_next);
+      const float x0_floor = std::floor(x0);
+      const int x0i = static_cast<int>(x0_floor);
+      const float x1_ceil = std::ceil(x1);
+      const int x1i = static_cast<int>(x1_ceil);
+      if (x1i <= x0i + 1) {  // within one column: the trapezoid right of it, split at its middle
+        const float mid = 0.5f * (x + x_next) - x0_floor;
+        acc[x0i] += d - d * mid;
+        acc[x0i + 1] += d * mid;
+      } else {  // across columns: a triangle in the first, strips in between, the rest in the last
+        const float s = 1.0f / (x1 - x0);
+        const float f0 = x0 - x0_floor;
+        const float a0 = 0.5f * s * (1 - f0) * (1 - f0);
+        const float f1 = x1 - x1_ceil + 1;
+        const float am = 0.5f * s * f1 * f1;
+        acc[x0i] += d * a0;
+        if (x1i == x0i + 2) {
+          acc[x0i + 1] += d * (1 - a0 - am);
+        } else {
+          const float a1 = s * (1.5f - f0);
+          acc[x0i + 1] += d * (a1 - a0);
+          for (int xi = x0i + 2; xi < x1i - 1; ++xi) acc[xi] += d * s;
+          const float a2 = a1 + (x1i - x0i - 3) * s;
+          acc[x1i - 1] += d * (1 - a2 - am);
+        }
+        acc[x1i] += d * am;
+      }
+      x = x_next;
+    }
+  }
+  // Each row's running sum, as bytes in the frame's coverage, over the frame's columns. Only
+  // cells near an edge hold an area: between them the sum holds, and its byte fills the run
+  const int shift = static_cast<int>(left);
+  const int c_lo = std::max(0, -shift), c_hi = std::min(columns, width_ - shift);
+  const auto byte_of = [](float sum) {
+    return static_cast<std::uint8_t>(
+        static_cast<int>(std::min(1.0f, std::abs(sum)) * 255.0f + 0.5f));
+  };
+  for (int y = row0; y < row1; ++y) {
+    const float* acc = area_.data() + std::size_t(y - row0) * columns;
+    std::uint8_t* row = mask_.data() + std::size_t(y) * width_ + shift;
+    float sum = 0;
+    for (int c = 0; c < c_lo; ++c) sum += acc[c];
+    int first = columns, last = -1;
+    for (int c = c_lo; c < c_hi;) {
+      int next = c;               // the run of zero areas from c (a -0 would only end a run early)
+      while (next + 8 <= c_hi) {  // eight at a time
+        std::uint64_t pairs[4];
+        std::memcpy(pairs, acc + next, sizeof pairs);
+        if (pairs[0] | pairs[1] | pairs[2] | pairs[3]) break;
+        next += 8;
+      }
+      while (next < c_hi && acc[next] == 0) ++next;
+      if (next > c) {
+        if (const std::uint8_t byte = byte_of(sum)) {
+          std::memset(row + c, byte, next - c);
+          first = std::min(first, c), last = next - 1;
+        }
+        c = next;
+        continue;
+      }
+      sum += acc[c];
+      if ((row[c] = byte_of(sum))) first = std::min(first, c), last = c;
+      ++c;
+    }
+    if (last >= 0) touch(y, shift + first, shift + last);
+  }
+  blend(argb, image);
+  return true;
+}
+
 void LineRaster::draw(const Polyline& line, Image& image, bool portable) {
   if (!HasStroke(line)) return;
   const std::uint32_t argb = PremultipliedArgb(line.color);
   if (argb >> 24 == 0) return;
-  if (image.width != width_ || image.height != height_) {
-    width_ = image.width, height_ = image.height;
-    columns_ = (width_ + Damage::kTileWidth - 1) / Damage::kTileWidth;
-    const int rows = (height_ + Damage::kTileHeight - 1) / Damage::kTileHeight;
-    mask_.assign(std::size_t(width_) * height_, 0);
-    tiles_.assign(std::size_t(columns_) * rows, 0);
-  }
+  resize(image);
 
   // The path's segments cut into pieces: one per segment, or the dashes' parts of each
   pieces_.clear();

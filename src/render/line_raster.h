@@ -4,6 +4,8 @@
 // steps 15 sub-rows per pixel row over the whole height of a path, which made a frame's few
 // guide lines cost 1.5-3.5 ms at 1080p, more than its 10k dots. Each pixel's coverage here is
 // computed from its distance to the segments near it, on the rows and columns they cross only.
+// Filled shapes (a warped grid's shaded cells, a hundred of them moving every frame) likewise:
+// each pixel's coverage is the exact area of the shape inside it.
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +28,15 @@ class LineRaster {
   /// with portable (no vector instructions; for tests) as without.
   void draw(const Polyline& line, Image& image, bool portable = false);
 
+  /// Fills line's inside (HasFill; the nonzero rule, closed whether line.closed or not) with
+  /// line.fill onto image, each pixel's coverage the exact area of the shape inside it, marking
+  /// the tiles inked in image.damage. False, with nothing drawn, for a shape wider than the
+  /// raster takes (kMaxFillWidth): the caller fills it by other means.
+  bool fill(const Polyline& line, Image& image);
+
+  /// The widest shape fill() takes, px.
+  static constexpr int kMaxFillWidth = 8192;
+
  private:
   /// One straight piece of a stroke; cap_start and cap_end cut the band square at its ends (a
   /// path's ends and dashes' ends), else the end is rounded to join its neighbour.
@@ -35,11 +46,15 @@ class LineRaster {
   };
   void cover(const Piece& piece, float half_width, bool portable);
   void blend(std::uint32_t argb, Image& image);
+  void resize(const Image& image);
+  /// Marks the tiles of row y's columns col0..col1 as touched by the current shape.
+  void touch(int y, int col0, int col1);
 
   std::vector<Piece> pieces_;
-  std::vector<std::uint8_t> mask_;            ///< the frame's coverage, zero outside draw()
-  std::vector<std::uint8_t> tiles_;           ///< Damage-sized tiles touched by the current line
-  std::vector<int> touched_;                  ///< their indices, in the order first touched
+  std::vector<float> area_;          ///< fill()'s accumulated signed areas, zero outside it
+  std::vector<std::uint8_t> mask_;   ///< the frame's coverage, zero outside draw()
+  std::vector<std::uint8_t> tiles_;  ///< Damage-sized tiles touched by the current line
+  std::vector<int> touched_;         ///< their indices, in the order first touched
   int width_ = 0, height_ = 0, columns_ = 0;  ///< the frame, and its tiles per row
 };
 

@@ -149,15 +149,22 @@ struct Rasterizer::Impl {
     cairo_surface_mark_dirty(surface.get());
   }
   void draw(const Polyline& line) {
+    // A fill by our own code (a shaded cell of a warped grid: a hundred of them move every frame,
+    // and Cairo's scan conversion of each cost more than its pixels), by Cairo if too wide
     if (HasFill(line)) {
-      TracePolyline(cr.get(), line);
-      SetSourceColor(cr.get(), line.fill);
-      cairo_fill(cr.get());
-      float x0 = line.points[0].x, x1 = x0, y0 = line.points[0].y, y1 = y0;
-      for (Vec2f p : line.points)
-        x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
-        y1 = std::max(y1, p.y);
-      image.damage.mark(x0, y0, x1, y1, 1);  // antialiased edges
+      cairo_surface_flush(surface.get());
+      const bool filled = lines.fill(line, image);
+      cairo_surface_mark_dirty(surface.get());
+      if (!filled) {
+        TracePolyline(cr.get(), line);
+        SetSourceColor(cr.get(), line.fill);
+        cairo_fill(cr.get());
+        float x0 = line.points[0].x, x1 = x0, y0 = line.points[0].y, y1 = y0;
+        for (Vec2f p : line.points)
+          x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+          y1 = std::max(y1, p.y);
+        image.damage.mark(x0, y0, x1, y1, 1);  // antialiased edges
+      }
     }
     if (!HasStroke(line)) return;  // the SVG writer skips the same lines
     // Which way a line is drawn depends on the line alone, never on the frames drawn before, so
