@@ -637,6 +637,25 @@ TEST_CASE("shapes filled by the raster keep the area and edges of Cairo's fill",
   }
 }
 
+TEST_CASE("a fill reaching far past the frame covers the frame's part of it, exactly", "[render]") {
+  // A band 10 px wide whose ends lie 1e30 px above and below the frame: no int holds them
+  Polyline band;
+  band.points = {{10, -1e30f}, {20, -1e30f}, {20, 1e30f}, {10, 1e30f}};
+  band.width = 0, band.closed = true, band.fill = {1, 1, 1, 1};
+  DrawList list;
+  list.width = 40, list.height = 30;
+  list.items.push_back(band);
+  Rasterizer raster;
+  const Image& image = raster.draw(list);
+  int wrong = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint32_t white = 0xffffffffu, p = image.pixel(x, y);
+      wrong += (x >= 10 && x < 20) ? p != white : p != image.damage.background;
+    }
+  CHECK(wrong == 0);
+}
+
 TEST_CASE("moving lines keep the ink and place of Cairo's stroke", "[render]") {
   // What the line raster draws instead of Cairo for a line that moves: a 3D outline's circle, a
   // dashed parallel, a warped grid's thin line of short segments, a steep and a shallow line,

@@ -211,8 +211,9 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   resize(image);
   // The shape's rows inside the frame, and its columns whole (a column left of the frame still
   // counts: the areas accumulate from the shape's left edge)
-  const int row0 = std::max(0, static_cast<int>(std::floor(lo.y)));
-  const int row1 = std::min(height_, static_cast<int>(std::ceil(hi.y)));
+  // (clamped as floats: a shape far off the frame has coordinates no int holds)
+  const int row0 = static_cast<int>(std::clamp(std::floor(lo.y), 0.0f, float(height_)));
+  const int row1 = static_cast<int>(std::clamp(std::ceil(hi.y), 0.0f, float(height_)));
   if (row0 >= row1 || hi.x < 0 || lo.x >= width_) return true;
   const float left = std::floor(lo.x);
   const int columns = static_cast<int>(std::ceil(hi.x) - left) + 2;
@@ -276,7 +277,7 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   };
   for (int y = row0; y < row1; ++y) {
     const float* acc = area_.data() + std::size_t(y - row0) * columns;
-    std::uint8_t* row = mask_.data() + std::size_t(y) * width_ + shift;
+    std::uint8_t* row = mask_.data() + std::size_t(y) * width_;  // column c is row[shift + c]
     float sum = 0;
     for (int c = 0; c < c_lo; ++c) sum += acc[c];
     int first = columns, last = -1;
@@ -291,14 +292,14 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
       while (next < c_hi && acc[next] == 0) ++next;
       if (next > c) {
         if (const std::uint8_t byte = byte_of(sum)) {
-          std::memset(row + c, byte, next - c);
+          std::memset(row + shift + c, byte, next - c);
           first = std::min(first, c), last = next - 1;
         }
         c = next;
         continue;
       }
       sum += acc[c];
-      if ((row[c] = byte_of(sum))) first = std::min(first, c), last = c;
+      if ((row[shift + c] = byte_of(sum))) first = std::min(first, c), last = c;
       ++c;
     }
     if (last >= 0) touch(y, shift + first, shift + last);
