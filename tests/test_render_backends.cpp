@@ -37,9 +37,18 @@ DrawList Transparent(int w, int h) {
   return list;
 }
 
+/// A width x height frame of opaque grey (each channel grey), no damage known.
+Image GreyImage(int width, int height, std::uint8_t grey = 30) {
+  Image image{
+      width, height, 4 * width, std::vector<std::uint8_t>(std::size_t(4) * width * height), {}};
+  for (std::size_t i = 0; i < image.pixels.size(); i += 4)
+    image.pixels[i] = image.pixels[i + 1] = image.pixels[i + 2] = grey, image.pixels[i + 3] = 255;
+  return image;
+}
+
 /// line stroked (or, with fill, filled) by Cairo straight onto a copy of frame cleared to its
 /// background.
-Image CairoStroke(const Image& frame, const Polyline& line, bool fill = false) {
+Image CairoDrawn(const Image& frame, const Polyline& line, bool fill = false) {
   Image theirs = frame;
   for (std::size_t i = 0; i < theirs.pixels.size(); i += 4)
     std::memcpy(&theirs.pixels[i], &theirs.damage.background, 4);
@@ -395,9 +404,7 @@ TEST_CASE("the AVX-512, the AVX2 and the portable dot blend give the same pixels
   for (int i = 0; i < 3000; ++i)  // half of them opaque, which the SIMD blends treat apart
     batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
                           Rgba{u(rng), u(rng), u(rng), i % 2 ? 1 : 0.2f + 0.8f * u(rng)}});
-  Image fast{200, 120, 800, std::vector<std::uint8_t>(800 * 120), {}};
-  for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
-    fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
+  Image fast = GreyImage(200, 120);
   Image avx2 = fast, portable = fast;
   DotSprites sprites;
   BlitDots(batch, fast, sprites);
@@ -473,7 +480,7 @@ TEST_CASE("lines drawn through coverage masks match Cairo's own stroke", "[rende
     list.items.push_back(line);
     Rasterizer raster;
     const Image& ours = raster.draw(list);
-    const Image theirs = CairoStroke(ours, line);
+    const Image theirs = CairoDrawn(ours, line);
     int worst = 0, inked = 0;
     for (std::size_t i = 0; i < ours.pixels.size(); i += 4) {
       std::uint32_t p;
@@ -549,9 +556,7 @@ TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[
   // open and closed, some leaving the frame; rows of 1 to 16 and more pixels
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0, 1);
-  Image fast{300, 200, 1200, std::vector<std::uint8_t>(1200 * 200), {}};
-  for (std::size_t i = 0; i < fast.pixels.size(); i += 4)  // an opaque grey background
-    fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = 30, fast.pixels[i + 3] = 255;
+  Image fast = GreyImage(300, 200);
   const Image background = fast;
   Image portable = fast;
   LineRaster a, b;
@@ -611,7 +616,7 @@ TEST_CASE("shapes filled by the raster keep the area and edges of Cairo's fill",
     list.items.push_back(shape);
     Rasterizer raster;
     const Image ours = raster.draw(list);
-    const Image theirs = CairoStroke(ours, shape, /*fill=*/true);
+    const Image theirs = CairoDrawn(ours, shape, /*fill=*/true);
     const int background = ours.pixels[1];
     double ink_ours = 0, ink_theirs = 0;
     int worst = 0;
@@ -689,7 +694,7 @@ TEST_CASE("moving lines keep the ink and place of Cairo's stroke", "[render]") {
     list.items.push_back(line);
     Rasterizer raster;
     const Image& ours = raster.draw(list);
-    const Image theirs = CairoStroke(ours, line);
+    const Image theirs = CairoDrawn(ours, line);
     // Ink: how far each pixel's green moved from the background's, summed; and the worst pixel
     const int background = ours.pixels[1];
     double ink_ours = 0, ink_theirs = 0;

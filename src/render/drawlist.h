@@ -58,6 +58,16 @@ inline bool HasStroke(const Polyline& line) {
   return true;
 }
 
+/// The corners of the box around line's points (two or more, finite).
+struct PointBounds {
+  Vec2f lo, hi;
+};
+inline PointBounds BoundsOf(const Polyline& line) {
+  PointBounds b{line.points[0], line.points[0]};
+  for (Vec2f p : line.points) b.lo = glm::min(b.lo, p), b.hi = glm::max(b.hi, p);
+  return b;
+}
+
 /// True for a shape the backends fill: three or more points, all finite, a visible fill.
 inline bool HasFill(const Polyline& line) {
   if (line.points.size() < 3 || !(line.fill.a > 0)) return false;

@@ -20,6 +20,11 @@ inline float Overlap(float d, float h) {
   return std::max(0.0f, std::min(d + 0.5f, h) - std::max(d - 0.5f, -h));
 }
 
+/// A coverage in [0, 1] as a mask byte.
+inline std::uint8_t CoverageByte(float coverage) {
+  return static_cast<std::uint8_t>(static_cast<int>(coverage * 255.0f + 0.5f));
+}
+
 /// What the coverage of a row's pixels takes of its piece (see LineRaster::cover).
 struct RowOfPiece {
   float ax, tx, nx;    ///< the piece's start's x, its direction's and its normal's x
@@ -44,8 +49,7 @@ inline float CoverageAt(const RowOfPiece& r, int x) {
 /// Raises row[col0..col1] to the pixels' coverage of the piece, one pixel at a time.
 void CoverRow(const RowOfPiece& r, std::uint8_t* row, int col0, int col1) {
   for (int x = col0; x <= col1; ++x) {
-    const auto c = static_cast<std::uint8_t>(static_cast<int>(CoverageAt(r, x) * 255.0f + 0.5f));
-    row[x] = std::max(row[x], c);
+    row[x] = std::max(row[x], CoverageByte(CoverageAt(r, x)));
   }
 }
 
@@ -205,8 +209,7 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   if (!HasFill(line)) return true;
   const std::uint32_t argb = PremultipliedArgb(line.fill);
   if (argb >> 24 == 0) return true;
-  Vec2f lo = line.points[0], hi = lo;
-  for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const auto [lo, hi] = BoundsOf(line);
   if (hi.x - lo.x > kMaxFillWidth) return false;
   resize(image);
   // The shape's rows inside the frame, and its columns whole (a column left of the frame still
@@ -222,6 +225,7 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   // cell's right side (the accumulation rasterizer of font-rs, after stb_truetype): a row's
   // running sum is then the area of the shape in each pixel, exact
   const std::size_t n = line.points.size();
+  const float x_max = static_cast<float>(columns - 2);  // x stays in the shape's columns
   for (std::size_t i = 0; i < n; ++i) {
     Vec2f a = line.points[i], b = line.points[(i + 1) % n];
     if (a.y == b.y) continue;
@@ -230,8 +234,6 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
     const float dxdy = (b.x - a.x) / (b.y - a.y);
     const float y_top = std::max(a.y, float(row0)), y_end = std::min(b.y, float(row1));
     if (y_top >= y_end) continue;
-    // (x kept in the shape's columns: rounding must not reach past them)
-    const float x_max = static_cast<float>(columns - 2);
     float x = std::clamp(a.x + (y_top - a.y) * dxdy - left, 0.0f, x_max);
     for (int y = static_cast<int>(std::floor(y_top)); y < y_end; ++y) {
       float* acc = area_.data() + std::size_t(y - row0) * columns;
@@ -271,10 +273,8 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   // cells near an edge hold an area: between them the sum holds, and its byte fills the run
   const int shift = static_cast<int>(left);
   const int c_lo = std::max(0, -shift), c_hi = std::min(columns, width_ - shift);
-  const auto byte_of = [](float sum) {
-    return static_cast<std::uint8_t>(
-        static_cast<int>(std::min(1.0f, std::abs(sum)) * 255.0f + 0.5f));
-  };
+  // (a winding of 2 or more counts once: the nonzero rule)
+  const auto area_byte = [](float sum) { return CoverageByte(std::min(1.0f, std::abs(sum))); };
   for (int y = row0; y < row1; ++y) {
     const float* acc = area_.data() + std::size_t(y - row0) * columns;
     std::uint8_t* row = mask_.data() + std::size_t(y) * width_;  // column c is row[shift + c]
@@ -291,7 +291,7 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
       }
       while (next < c_hi && acc[next] == 0) ++next;
       if (next > c) {
-        if (const std::uint8_t byte = byte_of(sum)) {
+        if (const std::uint8_t byte = area_byte(sum)) {
           std::memset(row + shift + c, byte, next - c);
           first = std::min(first, c), last = next - 1;
         }
@@ -299,7 +299,7 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
         continue;
       }
       sum += acc[c];
-      if ((row[shift + c] = byte_of(sum))) first = std::min(first, c), last = c;
+      if ((row[shift + c] = area_byte(sum))) first = std::min(first, c), last = c;
       ++c;
     }
     if (last >= 0) touch(y, shift + first, shift + last);

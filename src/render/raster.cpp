@@ -159,11 +159,8 @@ struct Rasterizer::Impl {
         TracePolyline(cr.get(), line);
         SetSourceColor(cr.get(), line.fill);
         cairo_fill(cr.get());
-        float x0 = line.points[0].x, x1 = x0, y0 = line.points[0].y, y1 = y0;
-        for (Vec2f p : line.points)
-          x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
-          y1 = std::max(y1, p.y);
-        image.damage.mark(x0, y0, x1, y1, 1);  // antialiased edges
+        const auto [lo, hi] = BoundsOf(line);
+        image.damage.mark(lo.x, lo.y, hi.x, hi.y, 1);  // antialiased edges
       }
     }
     if (!HasStroke(line)) return;  // the SVG writer skips the same lines

@@ -74,8 +74,7 @@ void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint3
 }
 
 PixelBox StrokeReach(const Polyline& line, int width, int height) {
-  Vec2f lo = line.points[0], hi = lo;
-  for (Vec2f p : line.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const auto [lo, hi] = BoundsOf(line);
   const double pad = 2.0 * line.width + 1;
   const auto floor_to = [](double v, int limit) {
     return static_cast<int>(std::clamp(std::floor(v), 0.0, double(limit)));
