@@ -416,14 +416,23 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     world_of = &moved;
   }
   const std::vector<Vec3>& world = *world_of;
+  // Each point's place on screen, worked out here in id order: the dots are made in depth order,
+  // and reading the world points there, scattered over 240 kB, waited on memory for each one
+  thread_local std::vector<Vec2f> on_screen;
+  thread_local std::vector<std::uint8_t> shown;  // (non-finite points are not drawn)
+  on_screen.resize(n);
+  shown.resize(n);
   bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend
   for (int i = 0; i < n; ++i) {
-    double depth = frame.Depth(world[i]);
+    const Vec3& w = world[i];
+    double depth = frame.Depth(w);
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
     const std::uint64_t key = KeyOfDepth(depth);
     sorted = sorted && !(i > 0 && key < order[i - 1].key);
     order[i] = {key, i};
+    shown[i] = std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z);
+    if (shown[i]) on_screen[i] = Vec2f(frame.Project(w));
   }
   // Planar stages seen from above have one depth: the id order is already sorted
   if (!sorted) SortByDepth(order, sort_scratch);
@@ -454,18 +463,20 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   dots.dots.reserve(n);
   for (const auto& entry : order) {
     const int i = entry.id;
-    if (!std::isfinite(world[i].x) || !std::isfinite(world[i].y) || !std::isfinite(world[i].z))
-      continue;
+    if (!shown[i]) continue;
     float scale = static_cast<float>(
         Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
-    Dot dot{Vec2f(frame.Project(world[i])), radius * scale, color(i)};
-    if (!hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i)) {
+    const bool emphasise = !hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i);
+    // Written field by field where it goes: a Dot put together on the stack and copied was read
+    // back before its parts' stores had landed, a stall per dot
+    Dot& dot = (emphasise ? emphasised : dots).dots.emplace_back();
+    dot.p = on_screen[i];
+    dot.radius = radius * scale;
+    dot.color = color(i);
+    if (emphasise)
       dot.radius *= hl.radius_scale;
-      emphasised.dots.push_back(dot);
-    } else {
-      if (!hl.ids.empty() && hl.dim_others) dot.color.a = 0.35f;
-      dots.dots.push_back(dot);
-    }
+    else if (!hl.ids.empty() && hl.dim_others)
+      dot.color.a = 0.35f;
   }
   list.items.emplace_back(std::move(dots));
   if (!emphasised.dots.empty()) list.items.emplace_back(std::move(emphasised));

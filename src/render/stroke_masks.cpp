@@ -168,10 +168,26 @@ bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
   const std::uint32_t argb = PremultipliedArgb(line.color);
   const std::uint8_t a = argb >> 24;
   if (a == 0) return true;
-  for (const Mask::Run& run : m->runs) {
-    const std::uint8_t* cover = m->coverage.data() + std::size_t(run.y) * m->stride;
-    std::uint8_t* row = image.pixels.data() + std::size_t(m->y0 + run.y) * image.stride + 4 * m->x0;
-    BlendCoverage(row + 4 * run.x0, cover + run.x0, run.x1 - run.x0, argb, portable);
+  // A run's pixels and coverage are on rows of their own (a thin ring's runs are a few pixels
+  // each, on rows far apart in memory): those of the run kAhead runs on are fetched while this
+  // one is blended
+  constexpr std::size_t kAhead = 8;
+  const auto pixels = [&](const Mask::Run& run) {
+    return image.pixels.data() + std::size_t(m->y0 + run.y) * image.stride + 4 * (m->x0 + run.x0);
+  };
+  const auto coverage = [&](const Mask::Run& run) {
+    return m->coverage.data() + std::size_t(run.y) * m->stride + run.x0;
+  };
+  const std::size_t runs = m->runs.size();
+  for (std::size_t k = 0; k < runs; ++k) {
+    if (k + kAhead < runs) {
+      const Mask::Run& ahead = m->runs[k + kAhead];
+      __builtin_prefetch(pixels(ahead), 1);
+      __builtin_prefetch(pixels(ahead) + 4 * (ahead.x1 - ahead.x0) - 1, 1);
+      __builtin_prefetch(coverage(ahead));
+    }
+    const Mask::Run& run = m->runs[k];
+    BlendCoverage(pixels(run), coverage(run), run.x1 - run.x0, argb, portable);
   }
   if (image.damage.known)
     for (const PixelBox& box : m->touched) image.damage.mark(box.x0, box.y0, box.x1, box.y1);
