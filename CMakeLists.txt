@@ -69,6 +69,9 @@ add_library(warpreel_engine STATIC ${WARPREEL_ENGINE_SOURCES} ${WARPREEL_BUILTIN
 # portable row's bytes
 set_source_files_properties(src/render/line_raster.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+# The same for the dot sprites' AVX-512 columns: the portable loop's doubles, with no fused
+# multiply-adds
+set_source_files_properties(src/render/dot_sprites.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_include_directories(warpreel_engine PUBLIC src)
 target_link_libraries(warpreel_engine
   PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS}

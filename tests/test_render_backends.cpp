@@ -374,6 +374,27 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
   CHECK(tiny.bytes() < 200000);
 }
 
+TEST_CASE("dot sprites built eight columns at a time are the portable loop's to the byte",
+          "[render]") {
+  // Radii from a sixteenth of a pixel to kMaxDotRadius, without a rim and with thin to wide ones,
+  // at subpixel offsets from the corner to the far edge: all of a sprite's rows and columns
+  int compared = 0;
+  for (int radius_q = 1; radius_q <= int(kMaxDotRadius) * kDotSubpixels;
+       radius_q = radius_q < 40 ? radius_q + 3 : radius_q * 2)
+    for (int outline_q : {0, 11, 19, 40})
+      for (auto [sx, sy] : {std::pair{0, 0}, {7, 3}, {15, 15}, {8, 12}}) {
+        INFO("radius_q " << radius_q << ", outline_q " << outline_q << ", offset " << sx << ","
+                         << sy);
+        const DotSprite fast = MakeDotSprite(radius_q, outline_q, sx, sy);
+        const DotSprite portable = MakeDotSprite(radius_q, outline_q, sx, sy, /*portable=*/true);
+        REQUIRE(fast.size == portable.size);
+        CHECK(fast.fill == portable.fill);
+        CHECK(fast.ring == portable.ring);
+        ++compared;
+      }
+  CHECK(compared > 250);
+}
+
 #if defined(__x86_64__)
 /// How many of the products of two bytes avx512::Div255 divides otherwise than Div255.
 WARPREEL_AVX512 int Div255Differences() {

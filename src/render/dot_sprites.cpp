@@ -3,6 +3,13 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "pixels/cpu.h"
 
 namespace warpreel {
 namespace {
@@ -34,20 +41,84 @@ void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<
   }
 }
 
+#if defined(__x86_64__)
+// GCC 12's double intrinsics start from _mm512_undefined_pd(), which -Wmaybe-uninitialized takes
+// for a read of an uninitialised value (GCC bug 105593)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// AddDisc for eight pixel columns at a time, a lane each: every lane does its column's
+/// operations in AddDisc's order (a cell only ever receives its own column's chords, k by k), and
+/// the file is compiled without fused multiply-adds, so the same doubles. min_pd(a, b) is
+/// a < b ? a : b and max_pd(a, b) is a > b ? a : b, so std::min(x, y) is min_pd(y, x) and
+/// std::max(x, y) is max_pd(y, x), zeros' signs included.
+WARPREEL_AVX512 void AddDiscAvx512(double cx, double cy, double r, int size, double sign,
+                                   std::vector<double>& plane) {
+  if (r <= 0) return;
+  const __m512d weight = _mm512_set1_pd(sign / kColumnsPerPixel);
+  const __m512d vr = _mm512_set1_pd(r), r2 = _mm512_set1_pd(r * r);
+  const __m512d vcx = _mm512_set1_pd(cx), vcy = _mm512_set1_pd(cy), zero = _mm512_setzero_pd();
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (int px0 = 0; px0 < size; px0 += 8) {
+    const __mmask8 inside = static_cast<__mmask8>((1u << std::min(8, size - px0)) - 1);
+    const __m512d px = _mm512_cvtepi32_pd(_mm256_add_epi32(_mm256_set1_epi32(px0), lanes));
+    for (int k = 0; k < kColumnsPerPixel; ++k) {
+      const __m512d dx =
+          _mm512_sub_pd(_mm512_add_pd(px, _mm512_set1_pd((k + 0.5) / kColumnsPerPixel)), vcx);
+      const __mmask8 live = inside & _mm512_cmp_pd_mask(_mm512_abs_pd(dx), vr, _CMP_LT_OQ);
+      if (!live) continue;
+      const __m512d h = _mm512_maskz_sqrt_pd(live, _mm512_sub_pd(r2, _mm512_mul_pd(dx, dx)));
+      const __m512d top = _mm512_sub_pd(vcy, h), bottom = _mm512_add_pd(vcy, h);
+      constexpr int kDown = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
+      const __m256i first = _mm256_max_epi32(_mm256_setzero_si256(),
+                                             _mm512_cvttpd_epi32(_mm512_roundscale_pd(top, kDown)));
+      const __m256i last = _mm256_min_epi32(
+          _mm256_set1_epi32(size - 1), _mm512_cvttpd_epi32(_mm512_roundscale_pd(bottom, kDown)));
+      // The rows any live lane reaches; each lane adds only in its own range
+      const int lo = _mm512_mask_reduce_min_epi32(live, _mm512_castsi256_si512(first));
+      const int hi = _mm512_mask_reduce_max_epi32(live, _mm512_castsi256_si512(last));
+      for (int py = lo; py <= hi; ++py) {
+        const __m256i row = _mm256_set1_epi32(py);
+        const __mmask8 adds = live & _mm256_cmp_epi32_mask(first, row, _MM_CMPINT_LE) &
+                              _mm256_cmp_epi32_mask(row, last, _MM_CMPINT_LE);
+        const __m512d chord = _mm512_sub_pd(_mm512_min_pd(bottom, _mm512_set1_pd(py + 1)),
+                                            _mm512_max_pd(top, _mm512_set1_pd(py)));
+        if (!adds) continue;
+        double* cells = plane.data() + py * size + px0;
+        const __m512d old = _mm512_maskz_loadu_pd(adds, cells);
+        _mm512_mask_storeu_pd(
+            cells, adds, _mm512_add_pd(old, _mm512_mul_pd(_mm512_max_pd(zero, chord), weight)));
+      }
+    }
+  }
+}
+#pragma GCC diagnostic pop
+#endif
+
+void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<double>& plane,
+             bool portable) {
+#if defined(__x86_64__)
+  if (!portable && cpu::HasAvx512()) return AddDiscAvx512(cx, cy, r, size, sign, plane);
+#endif
+  AddDisc(cx, cy, r, size, sign, plane);
+}
+
 /// The plane as bytes in the sprite's padded rows.
 std::vector<std::uint8_t> ToBytes(const std::vector<double>& plane, int size, int pitch) {
   std::vector<std::uint8_t> bytes(std::size_t(pitch) * size, 0);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
-      const double c = std::clamp(plane[y * size + x], 0.0, 1.0);
-      bytes[std::size_t(y) * pitch + x] = static_cast<std::uint8_t>(std::lround(c * 255));
+      // std::lround of c * 255 >= 0 (half away from zero), without its call: x - trunc(x) is
+      // exact, by Sterbenz's lemma once x >= 1
+      const double c = std::clamp(plane[y * size + x], 0.0, 1.0), v = c * 255;
+      const int whole = static_cast<int>(v);
+      bytes[std::size_t(y) * pitch + x] = static_cast<std::uint8_t>(whole + (v - whole >= 0.5));
     }
   return bytes;
 }
 
 }  // namespace
 
-DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
+DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy, bool portable) {
   assert(radius_q > 0 && outline_q >= 0);
   assert(0 <= sx && sx < kDotSubpixels && 0 <= sy && sy < kDotSubpixels);
   const double r = double(radius_q) / kDotSubpixels;
@@ -62,13 +133,13 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy) {
   const double cy = sprite.reach + double(sy) / kDotSubpixels;
 
   std::vector<double> plane(n * n, 0.0);
-  AddDisc(cx, cy, r, n, 1, plane);
+  AddDisc(cx, cy, r, n, 1, plane, portable);
   sprite.fill = ToBytes(plane, n, sprite.pitch);
   if (outline_q > 0) {
     // An SVG stroke of width w on a circle of radius r covers r - w/2 < |x| < r + w/2.
     std::fill(plane.begin(), plane.end(), 0.0);
-    AddDisc(cx, cy, r + half_rim, n, 1, plane);
-    AddDisc(cx, cy, r - half_rim, n, -1, plane);
+    AddDisc(cx, cy, r + half_rim, n, 1, plane, portable);
+    AddDisc(cx, cy, r - half_rim, n, -1, plane, portable);
     sprite.ring = ToBytes(plane, n, sprite.pitch);
   }
 

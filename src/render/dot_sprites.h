@@ -41,8 +41,9 @@ struct DotSprite {
 
 /// Builds the sprite of a disc of radius radius_q and a rim of width outline_q (both in
 /// 1/kDotSubpixels px) whose centre is (sx, sy)/kDotSubpixels px right of and below the top-left
-/// corner of its centre pixel.
-DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy);
+/// corner of its centre pixel. The same sprite with portable (no vector instructions; for tests)
+/// as without.
+DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy, bool portable = false);
 
 /// A cache of sprites, filled lazily: a frame only builds the shapes and offsets it uses.
 class DotSprites {
