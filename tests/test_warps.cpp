@@ -3,8 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <fmt/format.h>
+#include <bit>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/special_functions/erf.hpp>
+#include <cmath>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -640,6 +643,39 @@ TEST_CASE("phase lobes point along +z: mean cosine g (Henyey-Greenstein), coth k
     INFO("kappa = " << k);
     CHECK(std::abs(mean_cos(*FindWarp("von_mises_fisher"), p) - expect) < 1e-6);
   }
+}
+
+TEST_CASE("sampling many points at once gives each point's sample, bit for bit", "[warps]") {
+  // Every built-in warp through sample_each, and GGX's kept azimuths again with other roughness,
+  // other uniforms at the same places, and u1 = -0 where it was 0
+  std::vector<double> u;
+  for (int i = 0; i < 500; ++i)
+    for (int d = 0; d < 4; ++d) u.push_back(std::fmod(0.1234567 * (i + 1) * (d + 3), 1.0));
+  u[0] = 0, u[4] = 0.25, u[8] = 0.75;  // the quarter turns SinCos2Pi makes exact
+  const auto same = [&](const Warp& w, const WarpParams& p) {
+    std::vector<Vec3> out(u.size() / 4);
+    w.sample_each(u.data(), 4, int(out.size()), p, out.data());
+    int differ = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const Vec3 one = w.sample(std::span<const double>(&u[4 * i], 4), p);
+      for (int k = 0; k < 3; ++k)
+        differ += std::bit_cast<std::uint64_t>(one[k]) != std::bit_cast<std::uint64_t>(out[i][k]);
+    }
+    return differ;
+  };
+  for (const Warp* w : AllWarps()) {
+    INFO(w->name());
+    CHECK(same(*w, w->defaults()) == 0);
+  }
+  const Warp& ggx = *FindWarp("ggx_ndf");
+  WarpParams p = ggx.defaults();
+  for (auto [ax, ay] : {std::pair{0.05, 0.8}, {0.3, 0.3}, {1.0, 0.01}}) {
+    S(p, "alpha_x") = ax, S(p, "alpha_y") = ay;
+    CHECK(same(ggx, p) == 0);
+  }
+  u[0] = -0.0;
+  for (std::size_t i = 4; i < u.size(); i += 8) u[i] = 1 - u[i];
+  CHECK(same(ggx, p) == 0);
 }
 
 }  // namespace

@@ -30,8 +30,7 @@ void SampleStage(const Stage& stage, const WarpParams& params, const PointSet& p
       out[i] = Vec3(warp.sample(std::span<const float>(uf, 4), params));
     }
   } else {
-    for (int i = 0; i < points.size(); ++i)
-      out[i] = warp.sample(std::span<const double>(points.point(i), 4), params);
+    warp.sample_each(points.u.data(), 4, points.size(), params, out.data());
   }
 }
 

@@ -51,6 +51,15 @@ class WarpOf final : public Warp {
   Vec3f sample(std::span<const float> u, const WarpParams& params) const override {
     return W::template Sample<float>(u.data(), params);
   }
+  void sample_each(const double* u, int stride, int n, const WarpParams& params,
+                   Vec3* out) const override {
+    if constexpr (requires { W::SampleEach(u, stride, n, params, out); }) {
+      W::SampleEach(u, stride, n, params, out);
+    } else {
+      for (int i = 0; i < n; ++i)
+        out[i] = W::template Sample<double>(u + std::size_t(i) * stride, params);
+    }
+  }
   double pdf(const Vec3& x, const WarpParams& params) const override { return W::Pdf(x, params); }
   bool invertible() const override {
     return requires(const Vec3& x, const WarpParams& p) {

@@ -44,13 +44,15 @@ struct TrowbridgeReitz {
   }
 
   /// wm with density D(wm) cos(theta_m) per steradian (Walter et al. 2007, anisotropic form).
-  Vec3T<T> SampleWm(Vec2T<T> u) const {
+  Vec3T<T> SampleWm(Vec2T<T> u) const { return SampleWmAt(SinCos2Pi(u[0]), u[1]); }
+
+  /// SampleWm(u) given sc = SinCos2Pi(u1) (a caller that samples the same u1 again keeps it).
+  Vec3T<T> SampleWmAt(Vec2T<T> sc, T u_2) const {
     // (cos, sin) of SamplePhi(u1): the direction of (ax cos 2 pi u1, ay sin 2 pi u1)
-    Vec2T<T> sc = SinCos2Pi(u[0]);
     T len = hypot(alpha_x * sc.y, alpha_y * sc.x);
     T cos_phi = alpha_x * sc.y / len, sin_phi = alpha_y * sc.x / len;
     // tan^2(theta) = u2 / ((1 - u2)(cos^2 phi / ax^2 + sin^2 phi / ay^2)), the seed's theta_m
-    T u2 = std::min(u[1], OneMinusEpsilon<T>);
+    T u2 = std::min(u_2, OneMinusEpsilon<T>);
     T tan2_theta = u2 / ((1 - u2) * (Sqr(cos_phi / alpha_x) + Sqr(sin_phi / alpha_y)));
     // cos and sin from tan^2: sqrt(1 - cos^2) loses the whole lobe in float at alpha = 1e-4
     T cos_theta = 1 / sqrt(1 + tan2_theta);
@@ -182,6 +184,10 @@ struct GgxNdf {
     return TrowbridgeReitz<T>{T(params.scalar(kAlphaXSlot)), T(params.scalar(kAlphaYSlot))}
         .SampleWm(Vec2T<T>(u[0], u[1]));
   }
+  /// Sample<double> of n points (the i-th's uniforms at u + stride i): a keyframed roughness
+  /// samples the same uniforms every frame, and each point's sin and cos of 2 pi u1 (a third of
+  /// the work) are kept from the calling thread's last call, for as long as its u1 is the same.
+  static void SampleEach(const double* u, int stride, int n, const WarpParams& params, Vec3* out);
   static double Pdf(const Vec3& wm, const WarpParams& params) {
     return TrowbridgeReitzPdf(wm, params.scalar(kAlphaXSlot), params.scalar(kAlphaYSlot));
   }

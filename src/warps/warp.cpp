@@ -122,4 +122,10 @@ std::string ValidateParamRanges(std::span<const ParamSpec> specs, const WarpPara
   return {};
 }
 
+void Warp::sample_each(const double* u, int stride, int n, const WarpParams& params,
+                       Vec3* out) const {
+  for (int i = 0; i < n; ++i)
+    out[i] = sample(std::span<const double>(u + std::size_t(i) * stride, stride), params);
+}
+
 }  // namespace warpreel

@@ -138,6 +138,11 @@ class Warp {
   /// Sample: u holds at least dimension() values in [0, 1).
   virtual Vec3 sample(std::span<const double> u, const WarpParams& params) const = 0;
   virtual Vec3f sample(std::span<const float> u, const WarpParams& params) const = 0;
+  /// sample() of n points, the i-th's uniforms at u + stride i (stride >= dimension()), into
+  /// out[0, n): the same values, without a virtual call per point, and with what a warp keeps
+  /// between calls (GGX: each point's azimuth).
+  virtual void sample_each(const double* u, int stride, int n, const WarpParams& params,
+                           Vec3* out) const;
   /// The density of x in the domain's measure (per area, per steradian, per volume).
   virtual double pdf(const Vec3& x, const WarpParams& params) const = 0;
   /// u such that sample(u) == x, where the warp has an inverse.
