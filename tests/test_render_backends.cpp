@@ -2,6 +2,11 @@
 // an SVG that parses and agrees with the raster.
 #include <cairo.h>
 
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <utility>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +17,7 @@
 #include <vector>
 
 #include "render/blend_avx512.h"
+#include "render/depth_order.h"
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
 #include "render/line_raster.h"
@@ -372,6 +378,40 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
       CHECK(s.ring == fresh.ring);
     }
   CHECK(tiny.bytes() < 200000);
+}
+
+TEST_CASE("points sort back to front as std::sort of (depth, id) sorts them", "[render]") {
+  std::mt19937_64 random(7);
+  const auto check = [](const std::vector<double>& depths) {
+    std::vector<std::uint64_t> keys;
+    for (double d : depths) keys.push_back(KeyOfDepth(d));
+    std::vector<int> expected(depths.size());
+    std::iota(expected.begin(), expected.end(), 0);
+    std::sort(expected.begin(), expected.end(),
+              [&](int a, int b) { return depths[a] != depths[b] ? depths[a] < depths[b] : a < b; });
+    std::vector<int> ids;
+    SortByDepth(keys, ids);
+    return ids == expected;
+  };
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<double> spread, close, ties, huge;
+  for (int i = 0; i < 5000; ++i) {
+    spread.push_back(unit(random));
+    // within a millionth of 0.3: the keys' high halves tie, their low halves do not
+    close.push_back(0.3 + 1e-7 * unit(random));
+    ties.push_back(std::round(unit(random) * 4) / 4);  // nine depths, many points each
+    huge.push_back(unit(random) * 1e300);
+  }
+  ties.push_back(-0.0), ties.push_back(0.0), ties.push_back(-0.0);
+  huge.push_back(std::numeric_limits<double>::infinity());
+  huge.push_back(-std::numeric_limits<double>::infinity());
+  CHECK(check(spread));
+  CHECK(check(close));
+  CHECK(check(ties));
+  CHECK(check(huge));
+  CHECK(check(std::vector<double>(3000, 0.5)));
+  CHECK(check({}));
+  CHECK(check({2.0}));
 }
 
 TEST_CASE("dot sprites built eight columns at a time are the portable loop's to the byte",

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "render/colormap.h"
+#include "render/depth_order.h"
 #include "render/labels.h"
 #include "render/move.h"
 #include "render/outlines.h"
@@ -87,42 +88,6 @@ bool SameBits(const WarpParams& a, const WarpParams& b) {
           std::bit_cast<std::uint64_t>(b.vector(i)[c]))
         return false;
   return true;
-}
-
-// A point's place in the back-to-front order: its depth as an unsigned key that orders as the
-// depths do (-0 as +0, which compares equal to it; NaN is mapped to -inf before), and its id.
-struct DepthKey {
-  std::uint64_t key;
-  int id;
-};
-
-std::uint64_t KeyOfDepth(double depth) {
-  if (depth == 0) depth = 0;
-  const auto bits = std::bit_cast<std::uint64_t>(depth);
-  constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
-  return bits & kSign ? ~bits : bits | kSign;
-}
-
-// Sorts keys listed by ascending id by key, then id: a stable LSD radix sort keeps equal keys in
-// id order, so the order is the one std::sort of the (depth, id) pairs gives, in a few linear
-// passes instead of n log n comparisons. scratch is the passes' other buffer.
-void SortByDepth(std::vector<DepthKey>& keys, std::vector<DepthKey>& scratch) {
-  constexpr int kBits = 11, kPasses = (64 + kBits - 1) / kBits, kBins = 1 << kBits;
-  constexpr std::uint64_t kMask = kBins - 1;
-  std::array<std::array<std::uint32_t, kBins>, kPasses> count{};
-  for (const DepthKey& k : keys)
-    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k.key >> (pass * kBits)) & kMask];
-  scratch.resize(keys.size());
-  for (int pass = 0; pass < kPasses; ++pass) {
-    const int shift = pass * kBits;
-    std::array<std::uint32_t, kBins>& bins = count[pass];
-    // A digit every key shares leaves the order as it is (the top digits of nearby depths)
-    if (bins[(keys[0].key >> shift) & kMask] == keys.size()) continue;
-    std::uint32_t start = 0;
-    for (std::uint32_t& bin : bins) start += std::exchange(bin, start);
-    for (const DepthKey& k : keys) scratch[bins[(k.key >> shift) & kMask]++] = k;
-    keys.swap(scratch);
-  }
 }
 
 /// The colour scale of ColorOfDensity, upright, centred on (x, y): density relative to uniform.
@@ -404,9 +369,10 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
   // zeroes 400 kB to overwrite it
   thread_local std::vector<Vec3> moved;
-  // Back to front: by depth, then by id; the keys sort without reaching into other arrays
-  thread_local std::vector<DepthKey> order, sort_scratch;
-  order.resize(n);
+  // Back to front: by depth, then by id
+  thread_local std::vector<std::uint64_t> depth_keys;
+  thread_local std::vector<int> order;
+  depth_keys.resize(n);
   // Held, the points are where the stage puts them
   const std::vector<Vec3>* world_of = &sa.world;
   if (state.a != state.b) {
@@ -429,13 +395,18 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     // (a NaN would break the sort's ordering; such points are not drawn anyway)
     if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
     const std::uint64_t key = KeyOfDepth(depth);
-    sorted = sorted && !(i > 0 && key < order[i - 1].key);
-    order[i] = {key, i};
+    sorted = sorted && !(i > 0 && key < depth_keys[i - 1]);
+    depth_keys[i] = key;
     shown[i] = std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z);
     if (shown[i]) on_screen[i] = Vec2f(frame.Project(w));
   }
   // Planar stages seen from above have one depth: the id order is already sorted
-  if (!sorted) SortByDepth(order, sort_scratch);
+  if (sorted) {
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0);
+  } else {
+    SortByDepth(depth_keys, order);
+  }
 
   double base =
       view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
@@ -461,8 +432,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   emphasised.outline = std::max(1.2f, 0.3f * radius);
   emphasised.outline_color = {1, 1, 1, 0.95f};
   dots.dots.reserve(n);
-  for (const auto& entry : order) {
-    const int i = entry.id;
+  for (const int i : order) {
     if (!shown[i]) continue;
     float scale = static_cast<float>(
         Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
