@@ -1,7 +1,13 @@
 // Scene files: what loads, and the messages for what does not.
 #include <catch2/catch.hpp>
 
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
 #include "math/error.h"
+#include "render/compose.h"
 #include "scene/builtin.h"
 #include "scene/load.h"
 
@@ -47,12 +53,15 @@ TEST_CASE("a short scene gets every default", "[scene]") {
 TEST_CASE("a misspelled warp names its line and column and the nearest warp", "[scene]") {
   std::string text = "[[stage]]\nwarp = \"square\"\n\n[[stage]]\nwarp = \"cosine_hemisphre\"\n";
   std::string error = ErrorOf(text);
-  CHECK(error == "scene.toml:5:8: unknown warp \"cosine_hemisphre\"; did you mean \"cosine_hemisphere\"?");
+  CHECK(error ==
+        "scene.toml:5:8: unknown warp \"cosine_hemisphre\"; did you mean \"cosine_hemisphere\"?");
 }
 
 TEST_CASE("unknown keys, wrong types and bad values are located", "[scene]") {
-  CHECK_THAT(ErrorOf("[points]\ncont = 5\n[[stage]]\nwarp = \"square\"\n"),
-             Catch::Matches("scene.toml:2:1: unknown key \"cont\" in \\[points\\]; did you mean \"count\"\\?"));
+  CHECK_THAT(
+      ErrorOf("[points]\ncont = 5\n[[stage]]\nwarp = \"square\"\n"),
+      Catch::Matches(
+          "scene.toml:2:1: unknown key \"cont\" in \\[points\\]; did you mean \"count\"\\?"));
   CHECK_THAT(ErrorOf("[points]\ncount = \"many\"\n[[stage]]\nwarp = \"square\"\n"),
              Catch::StartsWith("scene.toml:2:9: count must be an integer, not a string"));
   CHECK_THAT(ErrorOf("[points]\ncount = 0\n[[stage]]\nwarp = \"square\"\n"),
@@ -63,26 +72,34 @@ TEST_CASE("unknown keys, wrong types and bad values are located", "[scene]") {
              Catch::StartsWith("scene.toml:3:8: hold must be >= 0 seconds"));
   CHECK_THAT(ErrorOf("[[stage]]\nwarp = \"square\"\nholdd = 1\n"),
              Catch::Contains("unknown key \"holdd\" in a square stage; did you mean \"hold\"?"));
-  CHECK_THAT(ErrorOf("[[stage]]\nwarp = \"square\"\nalpha_x = 1\n"), Catch::Contains("unknown key \"alpha_x\""));
+  CHECK_THAT(ErrorOf("[[stage]]\nwarp = \"square\"\nalpha_x = 1\n"),
+             Catch::Contains("unknown key \"alpha_x\""));
 }
 
 TEST_CASE("malformed, empty and binary files are refused with a location", "[scene]") {
   CHECK_THAT(ErrorOf("[[stage]\nwarp = 1\n"), Catch::StartsWith("scene.toml:1:"));
   CHECK_THAT(ErrorOf(""), Catch::Contains("the scene has no [[stage]]"));
-  CHECK_THAT(ErrorOf(std::string("\x7f" "ELF\0\0\x01", 7)), Catch::Contains("binary file"));
-  CHECK_THAT(ErrorOf("title = \"\xff\xfe\"\n[[stage]]\nwarp = \"square\"\n"), Catch::StartsWith("scene.toml:1:"));
+  CHECK_THAT(ErrorOf(std::string("\x7f"
+                                 "ELF\0\0\x01",
+                                 7)),
+             Catch::Contains("binary file"));
+  CHECK_THAT(ErrorOf("title = \"\xff\xfe\"\n[[stage]]\nwarp = \"square\"\n"),
+             Catch::StartsWith("scene.toml:1:"));
   CHECK_THAT(ErrorOf("stage = []\n"), Catch::Contains("the stage list is empty"));
 }
 
 TEST_CASE("overrides by --set follow the TOML path and get the same checks", "[scene]") {
-  Scene scene = ParseScene(kTwoStages, "scene.toml", "scene", {"points.count=100", "stage.2.hold=0.5", "view.scale=2"});
+  Scene scene = ParseScene(kTwoStages, "scene.toml", "scene",
+                           {"points.count=100", "stage.2.hold=0.5", "view.scale=2"});
   CHECK(scene.count == 100);
   CHECK(scene.panels[0].stages[1].hold == 0.5);
   CHECK(scene.view.scale == 2.0);
   CHECK_THAT(ErrorOf(kTwoStages, {"stage.9.hold=1"}), Catch::Contains("there is no stage.9"));
-  CHECK_THAT(ErrorOf(kTwoStages, {"points.count=-3"}), Catch::StartsWith("--set points.count=-3: count must be at least 1"));
+  CHECK_THAT(ErrorOf(kTwoStages, {"points.count=-3"}),
+             Catch::StartsWith("--set points.count=-3: count must be at least 1"));
   CHECK_THAT(ErrorOf(kTwoStages, {"points.cuont=3"}), Catch::Contains("did you mean \"count\""));
-  CHECK_THAT(ErrorOf(kTwoStages, {"stage.2.warp=cosine_hemisphre"}), Catch::Contains("did you mean \"cosine_hemisphere\""));
+  CHECK_THAT(ErrorOf(kTwoStages, {"stage.2.warp=cosine_hemisphre"}),
+             Catch::Contains("did you mean \"cosine_hemisphere\""));
   CHECK_THAT(ErrorOf(kTwoStages, {"nonsense"}), Catch::Contains("expected KEY=VALUE"));
 }
 
@@ -144,7 +161,8 @@ hold = 4
 )";
   Scene ok = ParseScene(base, "s.toml", "s");
   CHECK(ok.panels[0].stages[1].tracks.empty());
-  CHECK_THAT(ErrorOf(std::string(base) + "label = { keys = [[0, 1]] }\n"), Catch::Contains("label must be a string"));
+  CHECK_THAT(ErrorOf(std::string(base) + "label = { keys = [[0, 1]] }\n"),
+             Catch::Contains("label must be a string"));
 }
 
 TEST_CASE("every built-in scene loads", "[scene]") {
@@ -162,4 +180,24 @@ TEST_CASE("every built-in scene loads", "[scene]") {
                return std::string();
              }()),
              Catch::Contains("did you mean \"cosine_hemisphere\""));
+}
+
+TEST_CASE("a lone panel's title is drawn above it, as beside other panels", "[scene]") {
+  const auto texts = [](const std::string& file) {
+    Scene scene = ParseScene(file, "scene.toml", "scene");
+    StageCache cache(scene);
+    Composer composer(cache, 480, 270);
+    std::vector<std::pair<std::string, float>> found;
+    for (const DrawItem& item : composer.frame(0.5).items)
+      if (const auto* text = std::get_if<Text>(&item)) found.emplace_back(text->utf8, text->p.y);
+    return found;
+  };
+  const std::string stage = "[[panel.stage]]\nwarp = \"square\"\nlabel = \"U\"\n";
+  const auto lone = texts("[[panel]]\ntitle = \"the only panel\"\n" + stage);
+  REQUIRE(lone.size() == 2);
+  CHECK(lone[0].first == "the only panel");
+  CHECK(lone[0].second > 0);
+  CHECK(lone[0].second < 0.1f * 270);
+  // and none without one
+  CHECK(texts("[[panel]]\n" + stage).size() == 1);
 }
