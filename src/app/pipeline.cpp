@@ -170,6 +170,9 @@ RenderStats RunRender(const RenderJob& job) {
       try {
         YieldToEncoder();
         Renderer renderer;
+        // The surface first: its pages are touched while the video module may still be loading,
+        // which would hold the frame's first thread_local (see PreloadEncodeModule)
+        if (job.format || !job.png_dir.empty()) renderer.rasterizer.prepare(job.width, job.height);
         for (;;) {
           int f;
           {

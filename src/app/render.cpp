@@ -86,6 +86,7 @@ void PrepareFolder(const std::string& dir, const char* flag) {
 }
 
 int Run(const RenderOptions& o) {
+  if (!o.output.empty() || (o.svg_dir.empty() && o.png_dir.empty())) PreloadEncodeModule();
   Scene scene = LoadSceneFromOptions(o.scene);
   FrameSize size = ResolveFrameSize(o.frame);
   // Once per scene, before any output exists: frames only place what is laid out here

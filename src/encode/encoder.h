@@ -96,6 +96,10 @@ class VideoEncoder {
   virtual void end_pass(int pass) = 0;
 };
 
+/// Starts loading the video module on a thread of its own, for a command that will open a video:
+/// the open waits for it (and reports a failure to load).
+void PreloadEncodeModule();
+
 /// A failed open, conversion or write; the message names the file and libav's reason. Thrown
 /// inside the encoder module and caught outside it, so its type is visible across the boundary.
 struct __attribute__((visibility("default"))) EncodeError : std::exception {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <future>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -59,6 +60,20 @@ const EncodeApi& Api() {
 }
 
 }  // namespace
+
+void PreloadEncodeModule() {
+  // Loading and relocating the module and libav's 160-odd libraries takes ~100 ms of one core;
+  // started at once, it runs while the scene is read and laid out instead of after. (While it
+  // runs, a thread's first thread_local with a destructor waits for it: glibc registers those
+  // under the loader's lock.) The future waits for the thread at exit.
+  static std::future<void> loading = std::async(std::launch::async, [] {
+    try {
+      (void)Api();
+    } catch (const EncodeError&) {
+      // reported by the open that needs the module
+    }
+  });
+}
 
 std::unique_ptr<VideoEncoder> VideoEncoder::Open(const std::string& path, VideoFormat format,
                                                  const EncodeSettings& settings) {

@@ -183,6 +183,10 @@ struct Rasterizer::Impl {
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
 Rasterizer::~Rasterizer() = default;
 
+void Rasterizer::prepare(int width, int height) {
+  impl_->resize(width, height);
+}
+
 const Image& Rasterizer::draw(const DrawList& list) {
   impl_->resize(list.width, list.height);
   impl_->begin_frame(list.background);

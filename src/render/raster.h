@@ -36,6 +36,9 @@ class Rasterizer {
   Rasterizer& operator=(const Rasterizer&) = delete;
   /// Draws list into the rasterizer's image (resized to list.width x list.height) and returns it.
   const Image& draw(const DrawList& list);
+  /// Sizes the image for width x height frames ahead of the first one (its 8 MB at 1080p are
+  /// touched once, page by page, at ~10 us a page on a VM whose host takes memory back).
+  void prepare(int width, int height);
 
  private:
   struct Impl;
