@@ -86,14 +86,14 @@ void PrepareFolder(const std::string& dir, const char* flag) {
 }
 
 int Run(const RenderOptions& o) {
-  if (!o.output.empty() || (o.svg_dir.empty() && o.png_dir.empty())) PreloadEncodeModule();
+  const bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
+  if (!frames_only) PreloadEncodeModule();
   Scene scene = LoadSceneFromOptions(o.scene);
   FrameSize size = ResolveFrameSize(o.frame);
   // Once per scene, before any output exists: frames only place what is laid out here
   std::shared_ptr<const LabelBook> labels = TypesetSceneLabels(scene, o.scene);
   int total = TotalFrames(scene, size.fps);
 
-  bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
   std::string output = o.output.empty() ? scene.name + ".mp4" : o.output;
   std::optional<VideoFormat> format;
   if (!frames_only) {

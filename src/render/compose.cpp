@@ -90,10 +90,11 @@ bool SameBits(const WarpParams& a, const WarpParams& b) {
   return true;
 }
 
-/// Whether a lone panel's title is its own, not the scene's title its top-level stages' panel
-/// carries (drawn once, above).
-bool HasOwnTitle(const Scene& scene, const Panel& panel) {
-  return !panel.title.empty() && panel.title != scene.title;
+/// Whether panel's title is drawn above it: beside other panels whenever it has one; a lone
+/// panel's only when it is its own, not the scene's title that the panel of a scene's top-level
+/// stages carries (drawn once, at the top).
+bool DrawsPanelTitle(const Scene& scene, const Panel& panel) {
+  return !panel.title.empty() && (scene.panels.size() > 1 || panel.title != scene.title);
 }
 
 /// The colour scale of ColorOfDensity, upright, centred on (x, y): density relative to uniform.
@@ -177,9 +178,8 @@ Composer::Layout Composer::PanelLayout(int p) const {
   const Scene& scene = cache_->scene();
   int n = static_cast<int>(scene.panels.size());
   double top = scene.title.empty() ? 0.03 * height_ : 0.10 * height_;
-  // A band for panel titles: always beside other panels, for a lone panel when it has a title of
-  // its own (the panel of a scene's top-level stages carries the scene's title, drawn above)
-  if (n > 1 || (n == 1 && HasOwnTitle(scene, scene.panels[0]))) top += 0.06 * height_;
+  // A band for panel titles: always beside other panels, for a lone one when its title is drawn
+  if (n > 1 || (n == 1 && DrawsPanelTitle(scene, scene.panels[0]))) top += 0.06 * height_;
   double bottom = 0.12 * height_;
   double w = static_cast<double>(width_) / n;
   Layout layout;
@@ -460,7 +460,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   if (!emphasised.dots.empty()) list.items.emplace_back(std::move(emphasised));
 
   // Labels: the panel title above, the stage label below, cross-faded during a move
-  if (scene.panels.size() > 1 ? !panel.title.empty() : HasOwnTitle(scene, panel))
+  if (DrawsPanelTitle(scene, panel))
     list.items.emplace_back(Text{Vec2f(layout.centre.x, layout.title_y), panel.title, 26 * px,
                                  kText, TextAnchor::Center, true});
   float label_size = (scene.panels.size() > 2 ? kSmallText : 32.0f) * px;

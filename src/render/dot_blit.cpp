@@ -302,11 +302,7 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
     const int x0 = std::max(0, p.ix - s.reach), x1 = std::min(image.width, p.ix - s.reach + s.size);
     const int y0 = std::max(0, p.iy - s.reach),
               y1 = std::min(image.height, p.iy - s.reach + s.size);
-    for (int y = y0; y < y1 && x0 < x1; ++y) {
-      const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
-      __builtin_prefetch(row + 4 * x0, 1);
-      __builtin_prefetch(row + 4 * (x1 - 1), 1);
-    }
+    FetchRows(image, x0, x1, y0, y1);
     // The coverage too, but not big dots': their rows are long enough for the hardware's own
     // prefetch, and they would evict the other dots' lines
     constexpr std::size_t kMaxFetch = 1024;

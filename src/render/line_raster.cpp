@@ -171,26 +171,22 @@ void LineRaster::blend(std::uint32_t argb, Image& image) {
   // no prefetcher guesses the next one, so each row was a wait on memory. The rows of the tile
   // kAhead tiles on are fetched while this one is blended.
   constexpr std::size_t kAhead = 2;
-  const auto fetch = [&](int tile) {
+  const auto box = [&](int tile) {
     const int x0 = (tile % columns_) * Damage::kTileWidth,
               y0 = (tile / columns_) * Damage::kTileHeight;
-    const int y1 = std::min(height_, y0 + Damage::kTileHeight);
-    const int last = std::min(width_, x0 + Damage::kTileWidth) - 1;
-    for (int y = y0; y < y1; ++y) {
-      const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
-      __builtin_prefetch(row + 4 * x0, 1);
-      __builtin_prefetch(row + 4 * last, 1);
-    }
+    return PixelBox{x0, y0, std::min(width_, x0 + Damage::kTileWidth),
+                    std::min(height_, y0 + Damage::kTileHeight)};
+  };
+  const auto fetch = [&](int tile) {
+    const PixelBox b = box(tile);
+    FetchRows(image, b.x0, b.x1, b.y0, b.y1);
   };
   for (std::size_t k = 0; k < std::min(kAhead, touched_.size()); ++k) fetch(touched_[k]);
   for (std::size_t k = 0; k < touched_.size(); ++k) {
     const int tile = touched_[k];
     if (k + kAhead < touched_.size()) fetch(touched_[k + kAhead]);
     tiles_[tile] = 0;
-    const int x0 = (tile % columns_) * Damage::kTileWidth,
-              y0 = (tile / columns_) * Damage::kTileHeight;
-    const int x1 = std::min(width_, x0 + Damage::kTileWidth),
-              y1 = std::min(height_, y0 + Damage::kTileHeight);
+    const auto [x0, y0, x1, y1] = box(tile);
     for (int y = y0; y < y1; ++y) {
       std::uint8_t* cover = mask_.data() + std::size_t(y) * width_ + x0;
       // Only the row's columns with ink are blended (pixels of coverage 0 between them stay as

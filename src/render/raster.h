@@ -27,6 +27,18 @@ struct Image {
   Damage damage;
 };
 
+/// Asks for the pixels [x0, x1) x [y0, y1) of image ahead of a blend into them: each row's first
+/// and last pixel (a small shape's row is one or two cache lines; rows a frame's row apart are a
+/// pattern no hardware prefetcher follows). The box must lie inside the image.
+inline void FetchRows(const Image& image, int x0, int x1, int y0, int y1) {
+  if (x0 >= x1) return;
+  for (int y = y0; y < y1; ++y) {
+    const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
+    __builtin_prefetch(row + 4 * x0, 1);
+    __builtin_prefetch(row + 4 * (x1 - 1), 1);
+  }
+}
+
 /// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.
 class Rasterizer {
  public:

@@ -182,8 +182,8 @@ bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
   for (std::size_t k = 0; k < runs; ++k) {
     if (k + kAhead < runs) {
       const Mask::Run& ahead = m->runs[k + kAhead];
-      __builtin_prefetch(pixels(ahead), 1);
-      __builtin_prefetch(pixels(ahead) + 4 * (ahead.x1 - ahead.x0) - 1, 1);
+      const int y = m->y0 + ahead.y;
+      FetchRows(image, m->x0 + ahead.x0, m->x0 + ahead.x1, y, y + 1);
       __builtin_prefetch(coverage(ahead));
     }
     const Mask::Run& run = m->runs[k];
