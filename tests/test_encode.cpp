@@ -171,6 +171,22 @@ TEST_CASE("the same frames give the same bytes", "[encode]") {
   }
 }
 
+TEST_CASE("x264 keeps a lookahead at its presets but the two fastest, unless told 0", "[encode]") {
+  warpreel::EncodeSettings s;
+  for (const char* preset : {"ultrafast", "superfast"}) {
+    s.preset = preset;
+    CHECK_FALSE(warpreel::X264KeepsLookahead(s));
+  }
+  for (const char* preset : {"veryfast", "faster", "fast", "medium", "slow", "veryslow"}) {
+    s.preset = preset;
+    CHECK(warpreel::X264KeepsLookahead(s));
+  }
+  s.lookahead = 0;
+  CHECK_FALSE(warpreel::X264KeepsLookahead(s));
+  s.preset = "ultrafast", s.lookahead = 12;
+  CHECK(warpreel::X264KeepsLookahead(s));
+}
+
 TEST_CASE("the lookahead setting reaches x264", "[encode]") {
   TempDir dir("lookahead");
   const auto frames = MovingGradient(64, 48, 30);

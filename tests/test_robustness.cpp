@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <future>
 #include <memory>
 #include <thread>
@@ -11,9 +13,12 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
 
-#include "app/huge_pages.h"
+#include "app/memory.h"
 #include "cli.h"
+#include "pixels/pages.h"
 
 using namespace warpreel::test;
 namespace fs = std::filesystem;
@@ -615,6 +620,100 @@ TEST_CASE("warpreel and what it starts run without transparent huge pages", "[ro
     CommandResult child = RunShell("grep THP_enabled /proc/self/status");
     CHECK_THAT(child.output, Catch::Contains("THP_enabled:\t0"));
   }
+}
+
+namespace {
+
+/// Page faults the calling thread has taken so far.
+long ThreadFaults() {
+  rusage usage{};
+  getrusage(RUSAGE_THREAD, &usage);
+  return usage.ru_minflt;
+}
+
+/// Writes every page of a new block of bytes, frees it, and returns the faults that took.
+long FaultsOfFreshBlock(std::size_t bytes) {
+  const long before = ThreadFaults();
+  auto* p = static_cast<char*>(std::malloc(bytes));
+  REQUIRE(p);
+  std::memset(p, 1, bytes);
+  asm volatile("" : : "r"(p) : "memory");  // the writes happen
+  std::free(p);
+  return ThreadFaults() - before;
+}
+
+}  // namespace
+
+TEST_CASE("a frame's blocks freed and taken again are not fresh pages again", "[robust]") {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  WARN("the sanitizers' allocators keep freed blocks apart (quarantine): not measurable here");
+#else
+  REQUIRE(warpreel::KeepFreedMemory());
+  constexpr std::size_t kBytes = std::size_t(8) << 20;  // a 1080p surface: 2048 pages
+  FaultsOfFreshBlock(kBytes);
+  // glibc's default hands a block this size back to the kernel when it is freed, and the next
+  // one faults in all 2048 pages again
+  CHECK(FaultsOfFreshBlock(kBytes) < 64);
+  CHECK(FaultsOfFreshBlock(kBytes / 2) < 64);
+#endif
+}
+
+TEST_CASE("the heap kept ahead of the encoder's frames hands out pages already faulted in",
+          "[robust]") {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  WARN("the sanitizers' allocators keep freed blocks apart (quarantine): not measurable here");
+#else
+  REQUIRE(warpreel::KeepFreedMemory());
+  constexpr std::size_t kFrame = std::size_t(6) << 20, kFrames = 8;  // x264's, ~7 MB at 1080p
+  const auto take_frames = [&](bool ahead) {
+    warpreel::PagesAhead pages(2 * kFrame);
+    std::vector<char*> frames;
+    long faults = 0;
+    for (std::size_t i = 0; i < kFrames; ++i) {
+      if (ahead) pages.keep();
+      const long before = ThreadFaults();
+      auto* p = static_cast<char*>(std::malloc(kFrame));
+      REQUIRE(p);
+      std::memset(p, 1, kFrame);
+      asm volatile("" : : "r"(p) : "memory");
+      faults += ThreadFaults() - before;
+      frames.push_back(p);
+    }
+    for (char* p : frames) std::free(p);
+    return faults;
+  };
+  // Each time fresh heap: the frames kept are not freed until all are taken, and the heap
+  // grows past them (the second run takes the first one's pages: measured first)
+  const long ahead = take_frames(true);
+  CHECK(ahead < 64);
+  std::vector<char*> held;  // keeps the heap's faulted-in pages out of the next run's way
+  for (std::size_t i = 0; i < kFrames + 2; ++i)
+    held.push_back(static_cast<char*>(std::malloc(kFrame)));
+  const long without = take_frames(false);
+  for (char* p : held) std::free(p);
+  CHECK(without > long(kFrames * kFrame / 4096 / 2));  // ~1536 faults a frame
+#endif
+}
+
+TEST_CASE("pages populated ahead of their first writes do not fault on them", "[robust]") {
+  constexpr std::size_t kBytes = std::size_t(8) << 20;
+  void* mapped = mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  REQUIRE(mapped != MAP_FAILED);
+  auto* bytes = static_cast<char*>(mapped);
+  // Not from the first byte: the pages wholly inside the range only
+  if (!warpreel::PopulatePages(bytes + 100, kBytes - 100)) {
+    munmap(mapped, kBytes);
+    WARN("this kernel has no MADV_POPULATE_WRITE (Linux 5.14)");
+    return;
+  }
+  const long before = ThreadFaults();
+  std::memset(bytes + 4096, 7, kBytes - 4096);
+  const long after = ThreadFaults();
+  bytes[0] = 1;  // the partial first page was left to its first write
+  const long first_page = ThreadFaults() - after;
+  munmap(mapped, kBytes);
+  CHECK(after - before < 16);  // 2047 pages written
+  CHECK(first_page == 1);
 }
 
 TEST_CASE("a closed pipe on stdout is a write error, not a signal", "[robust]") {

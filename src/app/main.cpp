@@ -5,12 +5,13 @@
 #include <fmt/format.h>
 
 #include "app/commands.h"
-#include "app/huge_pages.h"
+#include "app/memory.h"
 #include "math/error.h"
 
 int main(int argc, char** argv) {
   using namespace warpreel;
-  TurnOffHugePages();  // a hint: the render goes on with them (see huge_pages.cpp for why)
+  TurnOffHugePages();  // a hint: the render goes on with them (see memory.cpp for why)
+  KeepFreedMemory();   // the same
   CLI::App app{"warpreel: turn sampling warps into animations (MP4, WebM, GIF, SVG)", "warpreel"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", "warpreel 0.1.0");

@@ -23,6 +23,7 @@
 
 #include <fmt/format.h>
 
+#include "app/memory.h"
 #include "app/output.h"
 #include "app/progress.h"
 #include "render/compose.h"
@@ -68,6 +69,19 @@ std::string FramePath(const std::string& dir, int frame, const char* ext) {
 void YieldToEncoder() {
   // A hint only: a thread that cannot lower its priority still renders
   (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19);
+}
+
+/// How far ahead of x264 the encoder thread's heap is faulted in (see PagesAhead): two frames'
+/// ARGB32 bytes, about what x264 takes for one frame of its lookahead. Only where x264 keeps a
+/// lookahead: ggx at 10k points, 1080p, frames 120-359 took 66k page faults at preset veryfast
+/// and 23k so, 0.3-0.45 s less CPU (3 interleaved pairs), 1.137 -> 1.08 times the floor's wall
+/// time, for 30 MB more at its peak (336 -> 368 MB; pages x264 takes and never writes); at
+/// medium 8.12 -> 7.71 s for 512 -> 600 MB. Without a lookahead (ultrafast) x264 keeps a handful
+/// of frames: 25k -> 17k faults for 1% of the time and 27 MB more (153 -> 180 MB), over the
+/// 150 MB that preset's renders keep to.
+std::size_t PagesAheadFor(const RenderJob& job) {
+  if (job.format != VideoFormat::Mp4 || !X264KeepsLookahead(job.encode)) return 0;
+  return std::size_t(8) * job.width * job.height;
 }
 
 }  // namespace
@@ -221,6 +235,7 @@ RenderStats RunRender(const RenderJob& job) {
       // frame at its own priority, so a busy machine slows the workers but never stalls the render.
       std::optional<Renderer> own;
       PreparedFrame last;  // the frame written last, for a repeat of it
+      PagesAhead ahead(PagesAheadFor(job));
       auto waiting_since = std::chrono::steady_clock::now();
       while (next_write < job.last) {
         Finished frame;
@@ -251,6 +266,7 @@ RenderStats RunRender(const RenderJob& job) {
           if (!own) own.emplace();
           frame = std::move(*render(*own, next_write, /*claimer=*/draw == Draw::Claimed));
         }
+        if (encoder) ahead.keep();
         if (encoder && frame.repeat) {
           if (!last.impl()) throw std::logic_error("a repeated frame before any frame");
           encoder->write(last.share(), pass);

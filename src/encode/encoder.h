@@ -35,6 +35,10 @@ struct EncodeSettings {
   std::string gif_dither = "sierra2_4a";
 };
 
+/// True when x264 keeps frames for its rate control's lookahead (the macroblock tree): at every
+/// preset but ultrafast and superfast, unless lookahead is 0.
+bool X264KeepsLookahead(const EncodeSettings& settings);
+
 /// Encoder threads, fixed rather than one per core: x264 and libvpx output depends on the thread
 /// count, and the same frames must give the same bytes on every machine. Three is what x264 picks
 /// by itself on two cores (and so what ffmpeg's default gives the floor we are measured against):

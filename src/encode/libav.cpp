@@ -14,6 +14,8 @@ extern "C" {
 
 #include <fmt/format.h>
 
+#include "pixels/pages.h"
+
 namespace warpreel::av {
 
 void OutputContextDeleter::operator()(AVFormatContext* f) const {
@@ -65,6 +67,7 @@ class FrameBuffers {
     }
     void* data = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (data == MAP_FAILED) throw EncodeError("out of memory allocating a video frame");
+    (void)PopulatePages(data, bytes);  // every row is written before the encoder reads it
     auto mapping = std::make_unique<Mapping>();
     mapping->data = static_cast<std::uint8_t*>(data), mapping->bytes = bytes;
     mapping->reuse = reuse;

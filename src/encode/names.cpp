@@ -35,6 +35,12 @@ std::string_view VideoFormatName(VideoFormat f) {
   return "unknown";
 }
 
+bool X264KeepsLookahead(const EncodeSettings& settings) {
+  if (settings.lookahead >= 0) return settings.lookahead > 0;
+  // x264's presets: rc-lookahead 0 at these two, 10 to 60 at the others
+  return settings.preset != "ultrafast" && settings.preset != "superfast";
+}
+
 double PsnrFromMse(double mse) {
   return mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : VideoComparison::kInf;
 }

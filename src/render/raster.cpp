@@ -12,6 +12,7 @@
 #include <system_error>
 #include <type_traits>
 
+#include "pixels/pages.h"
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
 #include "render/line_raster.h"
@@ -110,7 +111,10 @@ struct Rasterizer::Impl {
     image.height = height;
     image.stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, width);
     image.pixels = {};  // the old frame's pixels go before the new ones are taken
-    image.pixels.resize(std::size_t(image.stride) * height, 0);
+    const std::size_t bytes = std::size_t(image.stride) * height;
+    image.pixels.reserve(bytes);
+    (void)PopulatePages(image.pixels.data(), bytes);  // all written below, and painted every frame
+    image.pixels.resize(bytes, 0);
     surface = SurfaceOver(image);
     cr.reset(cairo_create(surface.get()));
   }

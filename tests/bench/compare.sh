@@ -19,7 +19,7 @@
 # and 1.41 in another. Beside each ratio of means, the median of the rounds' own ratios: one round
 # in a slow stretch of the machine moves a mean of 5 by up to 10%, the median hardly.
 # The floor and matplotlib run as warpreel does, with transparent huge pages off (warpreel turns
-# them off for itself, src/app/huge_pages.cpp): on a VM whose host takes free memory back, a huge
+# them off for itself, src/app/memory.cpp): on a VM whose host takes free memory back, a huge
 # page's first touch costs up to 20 times a small page's, and x264 asks for huge pages, so ffmpeg
 # as installed pays seconds in one round and nothing in the next, by what ran before it. It is
 # measured too, for the reference scene ("ffmpeg, THP on"), as a user would see it.
