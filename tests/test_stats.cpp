@@ -248,6 +248,15 @@ TEST_CASE("misspelt names get a suggestion", "[stats][names]") {
   CHECK(DidYouMean("ggx", names) == "; did you mean \"ggx_ndf\" or \"ggx_vndf\"?");
   CHECK(DidYouMean("SQUARE", names) == "; did you mean \"square\"?");
   CHECK(DidYouMean("banana", names).empty());
+  // The right words in another order, or some of them: the fewest other words first
+  std::vector<std::string_view> disks{"uniform_disk_polar", "uniform_disk_concentric",
+                                      "uniform_hemisphere", "cosine_hemisphere"};
+  CHECK(DidYouMean("concentric_disk", disks) == "; did you mean \"uniform_disk_concentric\"?");
+  CHECK(DidYouMean("hemisphere_cosine", disks) == "; did you mean \"cosine_hemisphere\"?");
+  CHECK(DidYouMean("disk_uniform", disks) ==
+        "; did you mean \"uniform_disk_polar\" or \"uniform_disk_concentric\"?");
+  CHECK(DidYouMean("concentrik_disk", disks) == "; did you mean \"uniform_disk_concentric\"?");
+  CHECK(DidYouMean("disk_square", disks).empty());  // every word, not some
   CHECK(EditDistance("kitten", "sitting") == 3);
   CHECK(EditDistance("ab", "ba") == 1);
 }

@@ -29,6 +29,34 @@ std::string QuotedList(const std::vector<std::string_view>& names) {
   return out;
 }
 
+/// The words of a name: its runs of letters and digits ("uniform_disk_concentric": three).
+std::vector<std::string_view> WordsOf(std::string_view name) {
+  std::vector<std::string_view> words;
+  size_t begin = 0;
+  for (size_t i = 0; i <= name.size(); ++i)
+    if (i == name.size() || !std::isalnum(static_cast<unsigned char>(name[i]))) {
+      if (i > begin) words.push_back(name.substr(begin, i - begin));
+      begin = i + 1;
+    }
+  return words;
+}
+
+/// The candidate's words left over once each of the name's words is matched to a word of its
+/// own, in any order (a word of five letters or more may be one edit off), or -1 if some word
+/// of the name has no match.
+int WordsLeftOver(const std::vector<std::string_view>& name,
+                  std::vector<std::string_view> candidate) {
+  for (std::string_view word : name) {
+    const int slack = word.size() >= 5 ? 1 : 0;
+    auto match = std::find_if(candidate.begin(), candidate.end(), [&](std::string_view other) {
+      return EditDistance(word, other) <= slack;
+    });
+    if (match == candidate.end()) return -1;
+    candidate.erase(match);
+  }
+  return static_cast<int>(candidate.size());
+}
+
 }  // namespace
 
 int EditDistance(std::string_view a, std::string_view b) {
@@ -67,6 +95,20 @@ std::string DidYouMean(std::string_view name, std::span<const std::string_view> 
   if (closest.empty()) {
     for (std::string_view candidate : candidates)
       if (name.size() >= 2 && ContainsIgnoringCase(candidate, name)) closest.push_back(candidate);
+  }
+  // The right words in another order, or some of them ("concentric_disk",
+  // "hemisphere_cosine"): the candidates with the fewest words besides
+  if (closest.empty()) {
+    const std::vector<std::string_view> words = WordsOf(name);
+    int fewest = -1;
+    for (std::string_view candidate : candidates) {
+      if (words.size() < 2) break;
+      const int left = WordsLeftOver(words, WordsOf(candidate));
+      if (left < 0 || (fewest >= 0 && left > fewest)) continue;
+      if (left < fewest || fewest < 0) closest.clear();
+      fewest = left;
+      closest.push_back(candidate);
+    }
   }
   if (closest.empty()) return {};
   constexpr size_t kMaxSuggestions = 4;
