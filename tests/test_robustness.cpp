@@ -712,7 +712,13 @@ TEST_CASE("pages populated ahead of their first writes do not fault on them", "[
   bytes[0] = 1;  // the partial first page was left to its first write
   const long first_page = ThreadFaults() - after;
   munmap(mapped, kBytes);
-  CHECK(after - before < 16);  // 2047 pages written
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's shadow of the bytes written: an eighth of them, fresh pages of its own
+  constexpr long kShadowPages = long(kBytes / 8 / 4096);
+#else
+  constexpr long kShadowPages = 0;
+#endif
+  CHECK(after - before < 16 + kShadowPages);  // 2047 pages written
   CHECK(first_page == 1);
 }
 
