@@ -185,6 +185,21 @@ TEST_CASE("every mistake in a [[warp]] is an error at its file:line:col", "[form
     lets += (i ? ", " : "") + std::string("\"a") + std::to_string(i) + " = u1\"";
   CHECK_THAT(ErrorOf(WithWarp("domain = \"square\"\n" + lets + "]\nsample = [\"u1\", \"u2\"]")),
              Catch::Contains("65 let bindings; at most 64"));
+  // Found by fuzz_scene: muparser's own limits were its own exception, past every handler
+  CHECK_THAT(
+      ErrorOf(Replace(kCone, "\"phi = 2*pi*u2\"", "\"p" + std::string(104, 'u') + " = 2*pi*u2\"")),
+      Catch::Contains("let name \"puuuuuuuuuuuuuuu...\" of warp \"cone\" is 105 characters "
+                      "long; at most 64"));
+  CHECK_THAT(ErrorOf(Replace(kCone, "\"phi = 2*pi*u2\"", "\"_pi = 2*pi*u2\"")),
+             Catch::Contains("let \"_pi\" of warp \"cone\" reuses a name"));
+  std::string long_lets = "let = [";
+  for (int i = 0; i < 6; ++i)
+    long_lets += (i ? ", " : "") + std::string("\"a") + std::to_string(i) + " = u1" +
+                 std::string(4000, ' ') + "\"";
+  CHECK_THAT(
+      ErrorOf(WithWarp("domain = \"square\"\n" + long_lets + "]\nsample = [\"u1\", \"u2\"]")),
+      Catch::StartsWith("scene.toml:1:1: warp \"mine\": its formulas together are refused") &&
+          Catch::Contains("too long"));
   // A root of a negative somewhere in u: found when sampling, with the u and the let behind it
   CHECK_THAT(ErrorOf(Replace(kCone, "sqrt(max(0, 1 - h*h))", "sqrt(0.5 - h*h)")),
              Catch::Contains("sample x = r*cos(phi)") && Catch::Contains("is NaN at u = (0, 0)") &&

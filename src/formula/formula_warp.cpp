@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -176,11 +177,18 @@ std::shared_ptr<const FormulaWarp> FormulaWarp::Compile(Spec spec) {
 
   // Names: a parameter or a let may not take a name the formulas already give a meaning
   std::vector<std::string_view> taken;
-  for (auto list :
-       {std::span<const std::string_view>(kUniforms),
-        std::span<const std::string_view>(kCoordinates), FunctionNames(), ConstantNames()})
+  // (and muparser's own constants, which it defines in every parser and will not see redefined)
+  static constexpr std::string_view kParserConstants[] = {"_pi", "_e"};
+  for (auto list : {std::span<const std::string_view>(kUniforms),
+                    std::span<const std::string_view>(kCoordinates), FunctionNames(),
+                    ConstantNames(), std::span<const std::string_view>(kParserConstants)})
     taken.insert(taken.end(), list.begin(), list.end());
   auto claim = [&](const std::string& n, const std::string& where, const char* kind) {
+    // (muparser refuses names above 100 characters, by an exception of its own)
+    if (n.size() > kMaxNameBytes)
+      throw UserError(
+          fmt::format("{}: {} name \"{}...\" of warp \"{}\" is {} characters long; at most {}",
+                      where, kind, n.substr(0, 16), name, n.size(), kMaxNameBytes));
     if (!IsIdentifier(n))
       throw UserError(
           fmt::format("{}: {} name \"{}\" of warp \"{}\" is not a name (letters, digits "
@@ -208,8 +216,18 @@ std::shared_ptr<const FormulaWarp> FormulaWarp::Compile(Spec spec) {
   for (std::size_t i = 0; i < s.inverse.size(); ++i)
     roles.push_back({fmt::format("inverse u{}", i + 1), &s.inverse[i], false, 0});
 
-  // Each formula alone, in a parser of the names it may read, so its mistakes have positions
-  Evaluator scratch(*warp);
+  // Each formula alone, in a parser of the names it may read, so its mistakes have positions.
+  // Setting up the whole map can still fail where no single formula does (muparser takes at
+  // most 20000 characters in all): its own exception, not a std::exception, made a message here
+  std::optional<Evaluator> scratch_storage;
+  try {
+    scratch_storage.emplace(*warp);
+  } catch (const mu::ParserError& e) {
+    throw UserError(
+        fmt::format("{}: warp \"{}\": its formulas together are refused by the parser: {}", s.where,
+                    name, e.GetMsg()));
+  }
+  Evaluator& scratch = *scratch_storage;
   int highest_u = 0;
   for (const Role& r : roles) {
     const Formula& f = *r.formula;

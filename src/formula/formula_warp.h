@@ -50,6 +50,8 @@ struct Spec {
 
 inline constexpr std::size_t kMaxFormulaBytes = 4096;
 inline constexpr std::size_t kMaxBindings = 64;
+/// The longest name of a parameter or a let.
+inline constexpr std::size_t kMaxNameBytes = 64;
 
 /// The domains a scene's warp may sample, by their scene names.
 std::optional<Domain> DomainNamed(std::string_view name);
