@@ -103,7 +103,7 @@ WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int 
 
 }  // namespace
 
-void LineRaster::cover(const Piece& piece, float hw, bool portable) {
+void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image& image) {
   const int width = width_, height = height_;
   const Vec2f a = piece.a, dir = piece.b - piece.a;
   const float length = std::sqrt(dir.x * dir.x + dir.y * dir.y);
@@ -127,6 +127,7 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable) {
       std::max(0, static_cast<int>(std::floor(std::min(piece.a.x, piece.b.x) - reach)));
   const int box1 =
       std::min(width - 1, static_cast<int>(std::ceil(std::max(piece.a.x, piece.b.x) + reach)));
+  constexpr int kAheadRows = 8;
   for (int y = row0; y <= row1; ++y) {
     const float yc = y + 0.5f;
     // The columns of this row near the segment: its part within reach of the row, widened
@@ -146,6 +147,17 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable) {
         short_piece ? box1 : std::min(width - 1, static_cast<int>(std::ceil(x_hi + reach)));
     if (col0 > col1) continue;
     std::uint8_t* row = mask_.data() + std::size_t(y) * width;
+    // The coverage rows a frame's width apart were each a wait on memory (no prefetcher follows
+    // them across pages), and so were the pixels in blend(): both of the row kAheadRows on are
+    // fetched now, at this row's columns (a piece moves less than a cache line in that many
+    // rows, or its rows are long), and blend() finds the pixels in cache
+    if (y + kAheadRows <= row1) {
+      __builtin_prefetch(row + std::size_t(kAheadRows) * width + col0, 1);
+      __builtin_prefetch(row + std::size_t(kAheadRows) * width + col1, 1);
+      const std::uint8_t* pixels = image.pixels.data() + std::size_t(y + kAheadRows) * image.stride;
+      __builtin_prefetch(pixels + 4 * col0, 1);
+      __builtin_prefetch(pixels + 4 * col1, 1);
+    }
     const float vy = yc - a.y;
     const RowOfPiece r{a.x,         t.x,       n.x,       vy * t.y, vy * n.y, length,
                        round_start, round_end, start_off, end_off,  hw};
@@ -170,7 +182,7 @@ void LineRaster::blend(std::uint32_t argb, Image& image) {
   // A line's tiles lie along it, each on rows of its own, a frame's row (7.7 kB at 1080p) apart:
   // no prefetcher guesses the next one, so each row was a wait on memory. The rows of the tile
   // kAhead tiles on are fetched while this one is blended.
-  constexpr std::size_t kAhead = 2;
+  constexpr std::size_t kAhead = 6;
   const auto box = [&](int tile) {
     const int x0 = (tile % columns_) * Damage::kTileWidth,
               y0 = (tile / columns_) * Damage::kTileHeight;
@@ -358,7 +370,7 @@ void LineRaster::draw(const Polyline& line, Image& image, bool portable) {
     }
   }
   const float half_width = 0.5f * line.width;
-  for (const Piece& piece : pieces_) cover(piece, half_width, portable);
+  for (const Piece& piece : pieces_) cover(piece, half_width, portable, image);
   blend(argb, image);
 }
 

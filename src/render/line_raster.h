@@ -44,7 +44,7 @@ class LineRaster {
     Vec2f a, b;
     bool cap_start = false, cap_end = false;
   };
-  void cover(const Piece& piece, float half_width, bool portable);
+  void cover(const Piece& piece, float half_width, bool portable, const Image& image);
   void blend(std::uint32_t argb, Image& image);
   void resize(const Image& image);
   /// Marks the tiles of row y's columns col0..col1 as touched by the current shape.
