@@ -138,6 +138,11 @@ Composer::Composer(const StageCache& cache, int width, int height)
   colors_.reserve(points.size());
   for (int i = 0; i < points.size(); ++i)
     colors_.push_back(ColorOfUniforms(points.point(i)[0], points.point(i)[1]));
+  // (a flag per point, not a binary search of the ids per dot per frame: its branches are
+  // taken at random)
+  highlighted_.assign(points.size(), 0);
+  for (const int id : scene.highlight.ids)
+    if (id >= 0 && id < points.size()) highlighted_[id] = 1;
   charts_ = PrepareCharts(scene);
   static std::atomic<std::uint64_t> composers{0};
   serial_ = ++composers;
@@ -440,11 +445,21 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   emphasised.outline = std::max(1.2f, 0.3f * radius);
   emphasised.outline_color = {1, 1, 1, 0.95f};
   dots.dots.reserve(n);
-  for (const int i : order) {
+  // In depth order the points' colours and places are read all over their arrays (160 kB of
+  // colours for 10k points, which the frame's pixels evict from the cache between frames): each
+  // was a wait on memory. Those of the point kAhead on are fetched while this one is made.
+  constexpr std::size_t kAhead = 16;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k + kAhead < order.size()) {
+      const int ahead = order[k + kAhead];
+      __builtin_prefetch(&on_screen[ahead]);
+      if (!view.color_density) __builtin_prefetch(&colors_[ahead]);
+    }
+    const int i = order[k];
     if (!shown[i]) continue;
     float scale = static_cast<float>(
         Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
-    const bool emphasise = !hl.ids.empty() && std::binary_search(hl.ids.begin(), hl.ids.end(), i);
+    const bool emphasise = highlighted_[i] != 0;
     // Written field by field where it goes: a Dot put together on the stack and copied was read
     // back before its parts' stores had landed, a stall per dot
     Dot& dot = (emphasise ? emphasised : dots).dots.emplace_back();

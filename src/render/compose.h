@@ -88,8 +88,9 @@ class Composer {
   int width_, height_;
   double duration_;
   std::vector<PanelView> panels_;
-  std::vector<ChartData> charts_;  ///< per panel; empty runs for stage panels
-  std::vector<Rgba> colors_;       ///< each point's colour, by id
+  std::vector<ChartData> charts_;          ///< per panel; empty runs for stage panels
+  std::vector<Rgba> colors_;               ///< each point's colour, by id
+  std::vector<std::uint8_t> highlighted_;  ///< by id, 1 for the scene's highlighted points
   std::vector<std::vector<std::unique_ptr<FixedPoints>>> fixed_;  ///< per panel and stage
   std::uint64_t serial_;  ///< this composer among all, for the per-thread keyframed points
 };

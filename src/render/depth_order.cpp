@@ -2,17 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <utility>
 
 namespace warpreel {
-
-std::uint64_t KeyOfDepth(double depth) {
-  if (depth == 0) depth = 0;
-  const auto bits = std::bit_cast<std::uint64_t>(depth);
-  constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
-  return bits & kSign ? ~bits : bits | kSign;
-}
 
 // A stable LSD radix sort of (high 32 bits of the key, id) entries, listed by ascending id, keeps
 // equal highs in id order; the few runs of equal highs (depths within a millionth of each other)
