@@ -457,23 +457,29 @@ TEST_CASE("the SIMD Div255, a multiply-high, is Div255 for every product of two 
 
 TEST_CASE("the AVX-512, the AVX2 and the portable dot blend give the same pixels", "[render]") {
   // Random dots of many radii and subpixel offsets, rimmed, some across the edges; radii whose
-  // sprites are 4, 8, 12... pixels wide, so the AVX-512 rows end on a full and on a half step
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(0, 1);
-  DotBatch batch;
-  batch.outline = 0.9f;
-  for (int i = 0; i < 3000; ++i)  // half of them opaque, which the SIMD blends treat apart
-    batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
-                          Rgba{u(rng), u(rng), u(rng), i % 2 ? 1 : 0.2f + 0.8f * u(rng)}});
-  Image fast = GreyImage(200, 120);
-  Image avx2 = fast, portable = fast;
-  DotSprites sprites;
-  BlitDots(batch, fast, sprites);
-  BlitDots(batch, avx2, sprites, BlitPath::Avx2);
-  BlitDots(batch, portable, sprites, BlitPath::Portable);
-  CHECK(fast.pixels != std::vector<std::uint8_t>(fast.pixels.size(), 0));
-  CHECK(fast.pixels == portable.pixels);
-  CHECK(avx2.pixels == portable.pixels);
+  // sprites are 4, 8, 12... pixels wide, so the AVX-512 rows end on a full and on a half step;
+  // rims black (the default), white (highlighted dots') and coloured
+  for (const Rgba rim : {Rgba{0, 0, 0, 0.6f}, Rgba{1, 1, 1, 0.95f}, Rgba{0.3f, 0.6f, 0.9f, 0.7f},
+                         Rgba{1, 0, 1, 1}}) {
+    INFO("rim " << rim.r << " " << rim.g << " " << rim.b << " " << rim.a);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0, 1);
+    DotBatch batch;
+    batch.outline = 0.9f;
+    batch.outline_color = rim;
+    for (int i = 0; i < 3000; ++i)  // half of them opaque, which the SIMD blends treat apart
+      batch.dots.push_back({Vec2f(u(rng) * 220 - 10, u(rng) * 140 - 10), 0.5f + 9 * u(rng),
+                            Rgba{u(rng), u(rng), u(rng), i % 2 ? 1 : 0.2f + 0.8f * u(rng)}});
+    Image fast = GreyImage(200, 120);
+    Image avx2 = fast, portable = fast;
+    DotSprites sprites;
+    BlitDots(batch, fast, sprites);
+    BlitDots(batch, avx2, sprites, BlitPath::Avx2);
+    BlitDots(batch, portable, sprites, BlitPath::Portable);
+    CHECK(fast.pixels != std::vector<std::uint8_t>(fast.pixels.size(), 0));
+    CHECK(fast.pixels == portable.pixels);
+    CHECK(avx2.pixels == portable.pixels);
+  }
 }
 
 TEST_CASE("PremultipliedArgbFast is PremultipliedArgb", "[render]") {
