@@ -200,6 +200,15 @@ TEST_CASE("every mistake in a [[warp]] is an error at its file:line:col", "[form
       ErrorOf(WithWarp("domain = \"square\"\n" + long_lets + "]\nsample = [\"u1\", \"u2\"]")),
       Catch::StartsWith("scene.toml:1:1: warp \"mine\": its formulas together are refused") &&
           Catch::Contains("too long"));
+  // Found by fuzz_scene: "u3,(1 - u1)" is a list of two values to muparser, which threw its
+  // own exception when the map was first evaluated
+  CHECK_THAT(ErrorOf(Replace(kCone, "\"r*cos(phi)\"", "\"r*cos(phi), u3\"")),
+             Catch::StartsWith("scene.toml:10:22: sample x of warp \"cone\": is 2 values "
+                               "separated by commas; a formula is one value"));
+  CHECK_THAT(ErrorOf(WithWarp("domain = \"square\"\nsample = [\"u3,(1 - u1)\", \"u2\"]")),
+             Catch::Contains("sample x of warp \"mine\": is 2 values separated by commas"));
+  CHECK_THAT(ErrorOf(Replace(kCone, "z >= cos_max ?", "z, z >= cos_max ?")),
+             Catch::Contains("pdf of warp \"cone\": is 2 values"));
   // A root of a negative somewhere in u: found when sampling, with the u and the let behind it
   CHECK_THAT(ErrorOf(Replace(kCone, "sqrt(max(0, 1 - h*h))", "sqrt(0.5 - h*h)")),
              Catch::Contains("sample x = r*cos(phi)") && Catch::Contains("is NaN at u = (0, 0)") &&

@@ -250,9 +250,13 @@ std::shared_ptr<const FormulaWarp> FormulaWarp::Compile(Spec spec) {
       known.insert(known.end(), std::begin(kCoordinates), std::end(kCoordinates));
     }
     mu::varmap_type used;
+    int values = 1;
     try {
       checker.SetExpr(f.text);
       used = checker.GetUsedVar();
+      // muparser reads "a, b" as a list of two values, which in the whole map would shift the
+      // formulas after it (and "u3, b" failed only when evaluated, by its own exception)
+      checker.Eval(values);
     } catch (const mu::Parser::exception_type& e) {
       std::size_t at =
           std::min<std::size_t>(static_cast<std::size_t>(std::max(0, e.GetPos())), f.text.size());
@@ -283,6 +287,19 @@ std::shared_ptr<const FormulaWarp> FormulaWarp::Compile(Spec spec) {
                fmt::format("unknown function \"{}\"{}", name, DidYouMean(name, FunctionNames())));
       }
       fail(f.where(at), r.what, ParserMessage(e));
+    }
+    if (values != 1) {
+      std::size_t comma = 0;  // the first comma outside parentheses
+      for (int depth = 0; comma < f.text.size(); ++comma) {
+        const char c = f.text[comma];
+        if (c == '(') ++depth;
+        if (c == ')') --depth;
+        if (c == ',' && depth <= 0) break;
+      }
+      fail(f.where(comma < f.text.size() ? comma : 0), r.what,
+           fmt::format("is {} values separated by commas; a formula is one value (each of a "
+                       "warp's coordinates has a formula of its own in the list)",
+                       values));
     }
     // muparser lists the names it does not know among the used ones: each is checked here
     for (const auto& [var, address] : used) {
@@ -431,7 +448,15 @@ std::string FormulaWarp::validate(const WarpParams& params) const {
     for (int k = 0; k < d; ++k)
       u[k] = i[k] == n - 1 ? OneMinusEpsilon<double> : double(i[k]) / (n - 1);
     int count = 0;
-    const double* v = e.Map(u, d, params, count);
+    const double* v = nullptr;
+    // (each formula was evaluated alone when compiled; anything muparser still throws here, its
+    // own exception type, is the warp's mistake, not a crash)
+    try {
+      v = e.Map(u, d, params, count);
+    } catch (const mu::ParserError& error) {
+      return fmt::format("its formulas are refused by the parser when evaluated: {}",
+                         error.GetMsg());
+    }
     const double* x = v + spec_.lets.size();
     for (std::size_t c = 0; c < spec_.sample.size(); ++c) {
       if (std::isfinite(x[c])) continue;
