@@ -201,3 +201,37 @@ TEST_CASE("a lone panel's title is drawn above it, as beside other panels", "[sc
   // and none without one
   CHECK(texts("[[panel]]\n" + stage).size() == 1);
 }
+
+TEST_CASE("highlighted points are drawn larger and white-rimmed over the others, which dim",
+          "[scene]") {
+  const auto batches = [](const std::string& extra) {
+    Scene scene = ParseScene("[points]\ncount = 16\n[[stage]]\nwarp = \"square\"\n" + extra,
+                             "scene.toml", "scene");
+    StageCache cache(scene);
+    Composer composer(cache, 480, 270);
+    std::vector<DotBatch> found;
+    for (const DrawItem& item : composer.frame(0.5).items)
+      if (const auto* batch = std::get_if<DotBatch>(&item)) found.push_back(*batch);
+    return found;
+  };
+  const std::vector<DotBatch> plain = batches("");
+  REQUIRE(plain.size() == 1);
+  REQUIRE(plain[0].dots.size() == 16);  // a held square: in id order
+  const std::vector<DotBatch> lit = batches("[highlight]\nids = [7, 3]\nradius_scale = 2\n");
+  REQUIRE(lit.size() == 2);
+  REQUIRE(lit[0].dots.size() == 14);
+  REQUIRE(lit[1].dots.size() == 2);
+  for (const Dot& dot : lit[0].dots) CHECK(dot.color.a == Approx(0.35f));
+  CHECK(lit[1].outline_color == Rgba{1, 1, 1, 0.95f});
+  for (int k = 0; k < 2; ++k) {
+    const Dot& dot = lit[1].dots[k];
+    const Dot& was = plain[0].dots[k == 0 ? 3 : 7];
+    CHECK(dot.p == was.p);
+    CHECK(dot.radius == Approx(2 * was.radius));
+    CHECK(dot.color == was.color);
+  }
+  // Without dimming the others keep their colours
+  const std::vector<DotBatch> bright = batches("[highlight]\nids = [3]\ndim_others = false\n");
+  REQUIRE(bright.size() == 2);
+  CHECK(bright[0].dots[3].color == plain[0].dots[4].color);
+}
