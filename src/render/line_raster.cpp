@@ -247,6 +247,19 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   const float left = std::floor(lo.x);
   const int columns = static_cast<int>(std::ceil(hi.x) - left) + 2;
   area_.assign(std::size_t(columns) * (row1 - row0), 0.0f);
+  // The shape's pixels were last touched when the frame was cleared, long before: blending a
+  // small shape (a grid cell) waited on each of its rows' first load, ~80% of the blend's
+  // time. Its box is fetched now, while its coverage is worked out: 6-11k cycles less a cell,
+  // triangle_formulas' draw 6% cheaper. A large shape's rows are long enough for the
+  // hardware's own prefetch.
+  if (const int x0 = std::max(0, static_cast<int>(left)),
+      x1 = std::min(width_, static_cast<int>(left) + columns);
+      x0 < x1 && std::size_t(x1 - x0) * 4 * (row1 - row0) <= kFetchedFillBytes)
+    for (int y = row0; y < row1; ++y) {
+      const std::uint8_t* pixels = image.pixels.data() + std::size_t(y) * image.stride;
+      for (int x = x0; x < x1; x += 16) __builtin_prefetch(pixels + 4 * x, 1);
+      __builtin_prefetch(pixels + 4 * (x1 - 1), 1);
+    }
   // Each edge adds, to the cells of each row it crosses, the signed area between it and the
   // cell's right side (the accumulation rasterizer of font-rs, after stb_truetype): a row's
   // running sum is then the area of the shape in each pixel, exact

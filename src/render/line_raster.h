@@ -36,6 +36,8 @@ class LineRaster {
 
   /// The widest shape fill() takes, px.
   static constexpr int kMaxFillWidth = 8192;
+  /// The largest shape, in bytes of its box's pixels, whose pixels fill() fetches ahead.
+  static constexpr std::size_t kFetchedFillBytes = 64 * 1024;
 
  private:
   /// One straight piece of a stroke; cap_start and cap_end cut the band square at its ends (a
