@@ -588,6 +588,14 @@ TEST_CASE("the AVX-512 and the portable mask blend give the same pixels and dama
     CHECK(masks.draw(line, fast));
     CHECK(portable_masks.draw(line, portable, /*portable=*/true));
   }
+  // Into the bottom-right corner: runs that end within a step of the end of the pixels
+  Polyline corner;
+  corner.points = {{240, 199.5f}, {299.5f, 199.5f}, {299.5f, 140}};
+  corner.width = 3, corner.color = {0.2f, 0.8f, 0.4f, 0.6f}, corner.still = true;
+  const std::uint32_t before = fast.pixel(299, 199);
+  CHECK(masks.draw(corner, fast));
+  CHECK(portable_masks.draw(corner, portable, /*portable=*/true));
+  CHECK(fast.pixel(299, 199) != before);
   CHECK(fast.pixels == portable.pixels);
   CHECK(fast.damage.tiles == portable.damage.tiles);
   int touched = 0, undamaged = 0, clean = 0;  // every pixel drawn on lies in a damaged tile
@@ -643,6 +651,17 @@ TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[
     a.draw(line, fast);
     b.draw(line, portable, true);
   }
+  // Along the last rows into the bottom-right corner: runs that end within a step of the end of
+  // the pixels and of the coverage (the AVX-512 loops read ahead only where that lies before it)
+  for (const float width : {1.0f, 2.5f, 6.0f}) {
+    Polyline edge;
+    edge.width = width;
+    edge.color = {0.9f, 0.3f, 0.2f, 0.7f};
+    edge.points = {{250, 199.5f}, {299.5f, 199.5f}, {299.5f, 150}};
+    a.draw(edge, fast);
+    b.draw(edge, portable, true);
+  }
+  CHECK(fast.pixel(299, 199) != background.pixel(299, 199));
   CHECK(fast.pixels != background.pixels);
   CHECK(fast.pixels == portable.pixels);
 }

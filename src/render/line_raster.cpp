@@ -59,8 +59,12 @@ void CoverRow(const RowOfPiece& r, std::uint8_t* row, int col0, int col1) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 /// CoverRow on 16 pixels at a time: the same float operations in the same order (no fused
-/// multiply-adds: the file is compiled with -ffp-contract=off), so the same bytes.
-WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int col0, int col1) {
+/// multiply-adds: the file is compiled with -ffp-contract=off), so the same bytes. The
+/// coverage is read with a plain load wherever 16 bytes lie before end (a masked load waits
+/// on the previous piece's masked stores to the same bytes: 2-3% of ggx's draw); only the
+/// row's columns are written.
+WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int col0, int col1,
+                                    const std::uint8_t* end) {
   const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1);
   const __m512 ax = _mm512_set1_ps(r.ax), tx = _mm512_set1_ps(r.tx), nx = _mm512_set1_ps(r.nx);
   const __m512 s_row = _mm512_set1_ps(r.s_row), d_row = _mm512_set1_ps(r.d_row);
@@ -94,7 +98,9 @@ WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int 
     const __m512i c =
         _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(coverage, _mm512_set1_ps(255.0f)), half));
     const __m128i bytes = _mm512_cvtepi32_epi8(c);
-    const __m128i old = _mm_maskz_loadu_epi8(live, row + x);
+    const __m128i old = end - (row + x) >= 16
+                            ? _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x))
+                            : _mm_maskz_loadu_epi8(live, row + x);
     _mm_mask_storeu_epi8(row + x, live, _mm_max_epu8(old, bytes));
   }
 }
@@ -163,7 +169,7 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image&
                        round_start, round_end, start_off, end_off,  hw};
 #if defined(__x86_64__)
     if (!portable && cpu::HasAvx512())
-      CoverRowAvx512(r, row, col0, col1);
+      CoverRowAvx512(r, row, col0, col1, mask_.data() + mask_.size());
     else
 #endif
       CoverRow(r, row, col0, col1);
@@ -214,7 +220,8 @@ void LineRaster::blend(std::uint32_t argb, Image& image) {
       }
       if (last < 0) continue;
       BlendCoverage(image.pixels.data() + std::size_t(y) * image.stride + 4 * (x0 + first),
-                    cover + first, last + 1 - first, argb);
+                    cover + first, last + 1 - first, argb,
+                    image.pixels.data() + image.pixels.size());
       std::fill(cover + first, cover + last + 1, 0);
     }
     if (image.damage.known) image.damage.mark(x0, y0, x1, y1);

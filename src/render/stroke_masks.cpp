@@ -26,10 +26,13 @@ std::uint32_t Bits(float v) {
 
 #if defined(__x86_64__)
 /// A run of n pixels of coverage cover blended with colour argb, eight at a time: each coverage
-/// byte is spread over its pixel's four bytes (times 0x01010101 in a 32-bit lane).
+/// byte is spread over its pixel's four bytes (times 0x01010101 in a 32-bit lane). The pixels
+/// are read with a plain load wherever 32 bytes lie before end (a masked load waited on the
+/// stores before it: 73-84% of this loop's samples in the line blends of triangle and
+/// triangle_formulas); the store stays masked, so only the run's pixels are written.
 template <bool kOpaque>
 WARPREEL_AVX512 void BlendRunAvx512(std::uint8_t* d, const std::uint8_t* cover, int n,
-                                    std::uint32_t argb) {
+                                    std::uint32_t argb, const std::uint8_t* end) {
   namespace v = avx512;
   const v::Color color = v::ColorOf(argb);
   for (int x = 0; x < n; x += 8) {
@@ -40,7 +43,8 @@ WARPREEL_AVX512 void BlendRunAvx512(std::uint8_t* d, const std::uint8_t* cover, 
         _mm256_mullo_epi32(_mm256_cvtepu8_epi32(_mm_maskz_loadu_epi8(pixels, cover + x)),
                            _mm256_set1_epi32(0x01010101));
     std::uint8_t* p = d + 4 * x;
-    v::Store(p, bytes, v::Over<kOpaque>(v::Widen(p, bytes), _mm512_cvtepu8_epi16(spread), color));
+    const __m512i under = end - p >= 32 ? v::Widen32(p) : v::Widen(p, bytes);
+    v::Store(p, bytes, v::Over<kOpaque>(under, _mm512_cvtepu8_epi16(spread), color));
   }
 }
 #endif
@@ -59,11 +63,11 @@ bool SameShape(const Polyline& a, const Polyline& b) {
 }  // namespace
 
 void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint32_t argb,
-                   bool portable) {
+                   const std::uint8_t* end, bool portable) {
   const std::uint8_t a = argb >> 24;
 #if defined(__x86_64__)
   if (!portable && cpu::HasAvx512()) {
-    (a == 255 ? BlendRunAvx512<true> : BlendRunAvx512<false>)(d, cover, n, argb);
+    (a == 255 ? BlendRunAvx512<true> : BlendRunAvx512<false>)(d, cover, n, argb, end);
     return;
   }
 #endif
@@ -187,7 +191,8 @@ bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
       __builtin_prefetch(coverage(ahead));
     }
     const Mask::Run& run = m->runs[k];
-    BlendCoverage(pixels(run), coverage(run), run.x1 - run.x0, argb, portable);
+    BlendCoverage(pixels(run), coverage(run), run.x1 - run.x0, argb,
+                  image.pixels.data() + image.pixels.size(), portable);
   }
   if (image.damage.known)
     for (const PixelBox& box : m->touched) image.damage.mark(box.x0, box.y0, box.x1, box.y1);

@@ -28,9 +28,10 @@ PixelBox StrokeReach(const Polyline& line, int width, int height);
 
 /// Blends n pixels at d with colour argb (premultiplied ARGB32) at the coverage bytes cover, one
 /// per pixel ("over", as OverByte; coverage 0 leaves a pixel exactly as it was), eight at a time
-/// with AVX-512 where the CPU has it unless portable.
+/// with AVX-512 where the CPU has it unless portable. end: the end of the image's pixels (the
+/// AVX-512 loop reads, but never writes, up to 32 bytes past the run while they lie before it).
 void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint32_t argb,
-                   bool portable = false);
+                   const std::uint8_t* end, bool portable = false);
 
 class StrokeMasks {
  public:
