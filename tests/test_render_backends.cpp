@@ -506,6 +506,26 @@ TEST_CASE("PremultipliedArgbFast is PremultipliedArgb", "[render]") {
   }
   CHECK(n == 200000);
   CHECK(differ == 0);
+
+  // The blitter's batch of them (four dots at a time with AVX-512, a tail of one to three)
+  for (const std::size_t count : {std::size_t(0), std::size_t(3), std::size_t(4097)}) {
+    std::vector<Dot> dots(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto pick = [&](int k) {
+        return (i + k) % 3 == 0 ? special[rng() % special.size()] : u(rng);
+      };
+      dots[i].color = {pick(0), pick(1), pick(2), i % 5 == 0 ? 1.0f : pick(3)};
+    }
+    std::vector<std::uint32_t> fast, portable;
+    ArgbOfDots(dots, fast);
+    ArgbOfDots(dots, portable, BlitPath::Portable);
+    REQUIRE(fast.size() == count);
+    REQUIRE(portable.size() == count);
+    int wrong = 0;
+    for (std::size_t i = 0; i < count; ++i)
+      wrong += fast[i] != PremultipliedArgb(dots[i].color) || portable[i] != fast[i];
+    CHECK(wrong == 0);
+  }
 }
 
 TEST_CASE("RoundNearest rounds as std::lround", "[render]") {

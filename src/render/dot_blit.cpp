@@ -205,6 +205,43 @@ WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::u
   }
 }
 
+// GCC 12's float intrinsics start from _mm512_undefined_ps(), which -Wmaybe-uninitialized takes
+// for a read of an uninitialised value (GCC bug 105593)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// PremultipliedArgbFast for four dots at a time, the same operations lane by lane: the products
+/// by 255 in float, clamped (max with 0 first, so NaN is 0), rounded through double, then each
+/// channel times the alpha byte, Div255 (in 32-bit lanes, where its 16-bit sums do not
+/// overflow either). Returns how many dots it converted (a multiple of four).
+WARPREEL_AVX512 std::size_t ArgbOfDotsAvx512(const Dot* dots, std::size_t n, std::uint32_t* out) {
+  const __m512 scale = _mm512_set1_ps(255.0f), zero = _mm512_setzero_ps();
+  const __m512d half = _mm512_set1_pd(0.5);
+  // bytes r, g, b, a of each dot to the word's memory order b, g, r, a
+  const __m128i order = _mm_setr_epi8(2, 1, 0, 3, 6, 5, 4, 7, 10, 9, 8, 11, 14, 13, 12, 15);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    __m512 c = _mm512_castps128_ps512(_mm_loadu_ps(&dots[i].color.r));
+    c = _mm512_insertf32x4(c, _mm_loadu_ps(&dots[i + 1].color.r), 1);
+    c = _mm512_insertf32x4(c, _mm_loadu_ps(&dots[i + 2].color.r), 2);
+    c = _mm512_insertf32x4(c, _mm_loadu_ps(&dots[i + 3].color.r), 3);
+    const __m512 v = _mm512_min_ps(_mm512_max_ps(_mm512_mul_ps(c, scale), zero), scale);
+    const __m256i low =
+        _mm512_cvttpd_epi32(_mm512_add_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(v)), half));
+    const __m256i high = _mm512_cvttpd_epi32(_mm512_add_pd(
+        _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1))), half));
+    const __m512i bytes = _mm512_inserti64x4(_mm512_castsi256_si512(low), high, 1);
+    const __m512i alpha = _mm512_shuffle_epi32(bytes, _MM_PERM_DDDD);
+    const __m512i x = _mm512_add_epi32(_mm512_mullo_epi32(bytes, alpha), _mm512_set1_epi32(128));
+    const __m512i premultiplied =
+        _mm512_srli_epi32(_mm512_add_epi32(x, _mm512_srli_epi32(x, 8)), 8);
+    const __m512i channels = _mm512_mask_blend_epi32(__mmask16(0x8888), premultiplied, bytes);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i),
+                     _mm_shuffle_epi8(_mm512_cvtepi32_epi8(channels), order));
+  }
+  return i;
+}
+#pragma GCC diagnostic pop
+
 void BlitAvx2(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
               Image& image) {
   (fill.alpha[0] == 255 ? BlitSpriteAvx2<true> : BlitSpriteAvx2<false>)(s, x0, y0, fill, rim,
@@ -244,6 +281,16 @@ int Quantise(float v) {
 
 }  // namespace
 
+void ArgbOfDots(const std::vector<Dot>& dots, std::vector<std::uint32_t>& argb, BlitPath path) {
+  argb.resize(dots.size());
+  std::size_t done = 0;
+#if defined(__x86_64__)
+  if (path == BlitPath::Fastest && cpu::HasAvx512())
+    done = ArgbOfDotsAvx512(dots.data(), dots.size(), argb.data());
+#endif
+  for (std::size_t i = done; i < dots.size(); ++i) argb[i] = PremultipliedArgbFast(dots[i].color);
+}
+
 void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath path) {
   const bool avx2 = path != BlitPath::Portable && HasAvx2();
 #if defined(__x86_64__)
@@ -266,10 +313,15 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
     const DotSprite* sprite;  ///< valid while sprites.generation() is generation
     std::uint64_t generation;
   };
-  const auto plan = [&](const Dot& dot) {
+  // The dots' colours as premultiplied words first, four at a time where the CPU can (one at a
+  // time, each was 6-8% of drawing ggx and triangle)
+  thread_local std::vector<std::uint32_t> argbs;
+  ArgbOfDots(batch.dots, argbs, path);
+  const auto plan = [&](std::size_t i) {
+    const Dot& dot = batch.dots[i];
     Planned p;
     if (!(dot.radius > 0) || !std::isfinite(dot.p.x) || !std::isfinite(dot.p.y)) return p;
-    p.argb = PremultipliedArgbFast(dot.color);
+    p.argb = argbs[i];
     if (p.argb >> 24 == 0 && outline_q == 0) return p;
     const float radius = std::min(dot.radius, kMaxDotRadius);
     // Reject far-away dots in float, before any conversion to int could overflow.
@@ -313,12 +365,12 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
     }
   };
   for (std::size_t i = 0; i < std::min(kPlan, n); ++i) {
-    ring[i % kRing] = plan(batch.dots[i]);
+    ring[i % kRing] = plan(i);
     if (i < kAhead) fetch(ring[i % kRing]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (i + kPlan < n) {
-      Planned& p = ring[(i + kPlan) % kRing] = plan(batch.dots[i + kPlan]);
+      Planned& p = ring[(i + kPlan) % kRing] = plan(i + kPlan);
       if (const DotSprite* slot =
               p.drawn ? sprites.slot(p.radius_q, outline_q, p.sx, p.sy) : nullptr) {
         __builtin_prefetch(slot);

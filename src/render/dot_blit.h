@@ -1,6 +1,9 @@
 #pragma once
 // Composites dots into an ARGB32 image from cached coverage sprites with integer premultiplied
 // "over": about a tenth of the cost of one Cairo arc fill per dot.
+#include <cstdint>
+#include <vector>
+
 #include "render/dot_sprites.h"
 #include "render/drawlist.h"
 #include "render/raster.h"
@@ -16,5 +19,10 @@ namespace warpreel {
 enum class BlitPath { Fastest, Avx2, Portable };
 void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites,
               BlitPath path = BlitPath::Fastest);
+
+/// PremultipliedArgb of each dot's colour into argb (resized to dots.size()): the blitter's first
+/// step, several dots at a time on the fastest path, the same words every path.
+void ArgbOfDots(const std::vector<Dot>& dots, std::vector<std::uint32_t>& argb,
+                BlitPath path = BlitPath::Fastest);
 
 }  // namespace warpreel
