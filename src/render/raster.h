@@ -39,6 +39,17 @@ inline void FetchRows(const Image& image, int x0, int x1, int y0, int y1) {
   }
 }
 
+/// FetchRows for every cache line of each row (a shape whose rows are longer than two lines but
+/// too short for the hardware's prefetch, as a grid cell's).
+inline void FetchBox(const Image& image, int x0, int x1, int y0, int y1) {
+  if (x0 >= x1) return;
+  for (int y = y0; y < y1; ++y) {
+    const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
+    for (int x = x0; x < x1; x += 16) __builtin_prefetch(row + 4 * x, 1);
+    __builtin_prefetch(row + 4 * (x1 - 1), 1);
+  }
+}
+
 /// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.
 class Rasterizer {
  public:
