@@ -75,10 +75,16 @@ set_source_files_properties(src/render/line_raster.cpp
 # The same for the dot sprites' AVX-512 columns: the portable loop's doubles, with no fused
 # multiply-adds
 set_source_files_properties(src/render/dot_sprites.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The same for the colours by density: the vector path computes the scalar path's doubles
+set_source_files_properties(src/render/colormap.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_include_directories(warpreel_engine PUBLIC src)
 target_link_libraries(warpreel_engine
   PUBLIC glm::glm fmt::fmt tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE PkgConfig::MUPARSER PkgConfig::CAIRO PkgConfig::FONTCONFIG ZLIB::ZLIB)
+# glibc's vector maths (libmvec) for the colours by density (src/render/colormap.cpp)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_link_libraries(warpreel_engine PRIVATE mvec)
+endif()
 add_dependencies(warpreel_engine warpreel_encode)
 
 # `warpreel serve`'s server and `warpreel bench`'s measurements, each a library of its own that

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "render/blend_avx512.h"
+#include "render/colormap.h"
 #include "render/depth_order.h"
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
@@ -479,6 +480,55 @@ TEST_CASE("the AVX-512, the AVX2 and the portable dot blend give the same pixels
     CHECK(fast.pixels != std::vector<std::uint8_t>(fast.pixels.size(), 0));
     CHECK(fast.pixels == portable.pixels);
     CHECK(avx2.pixels == portable.pixels);
+  }
+}
+
+TEST_CASE("ColorsOfDensity is ColorOfDensity", "[render]") {
+  const auto same = [](const Rgba& a, const Rgba& b) {
+    return std::memcmp(&a, &b, sizeof(Rgba)) == 0;
+  };
+  const auto red = [](double relative) { return ColorOfDensity(relative).r; };
+  // Densities with no colour, the ends of the scale (1/4, 4) and past them, and random ones
+  std::vector<double> relative = {0.0,    -0.0,   -1.0,  std::nan(""), INFINITY, -INFINITY,
+                                  1e-310, 1e-300, 1e300, 0.25,         4.0,      1.0,
+                                  0.2,    5.0,    0.5,   2.0};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-2.5, 2.5);
+  for (int i = 0; i < 1 << 20; ++i) relative.push_back(std::exp2(exponent(rng)));
+  // Red leaves the gamut at both ends of the scale: where it crosses 0 (clamped) and the sRGB
+  // curve's knee (its linear part below, its power above), the vector path must fall back to the
+  // scalar one. Each crossing is found by bisection to adjacent doubles, with 64 on each side.
+  const auto crossing = [&](double a, double b, auto above) {
+    for (int k = 0; k < 200 && std::nextafter(a, b) != b; ++k) {
+      const double mid = a + (b - a) / 2;
+      (above(mid) == above(a) ? a : b) = mid;
+    }
+    double x = a;
+    for (int k = 0; k < 64; ++k) x = std::nextafter(x, 0.0);
+    for (int k = 0; k < 129; ++k, x = std::nextafter(x, INFINITY)) relative.push_back(x);
+  };
+  int crossings = 0;
+  const auto scan = [&](auto above) {
+    double previous = std::exp2(-2.2);
+    for (int k = 1; k <= 4096; ++k) {
+      const double next = std::exp2(-2.2 + 4.4 * k / 4096);
+      if (above(previous) != above(next)) crossing(previous, next, above), ++crossings;
+      previous = next;
+    }
+  };
+  scan([&](double r) { return red(r) > 0; });
+  // the linear part ends at 12.92 * 0.0031308 = 0.0404499..., the power starts at 0.040441...
+  scan([&](double r) { return red(r) >= 0.040445f; });
+  CHECK(crossings == 2);  // red leaves the gamut below 0 at one end of the scale only
+  // Every length, so that the vectors' tails and the blocks' ends come out too
+  for (const std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(7), std::size_t(9),
+                                  std::size_t(257), relative.size()}) {
+    std::vector<Rgba> fast(count);
+    ColorsOfDensity(relative.data(), count, fast.data());
+    int wrong = 0;
+    for (std::size_t i = 0; i < count; ++i) wrong += !same(fast[i], ColorOfDensity(relative[i]));
+    INFO(count << " densities");
+    CHECK(wrong == 0);
   }
 }
 

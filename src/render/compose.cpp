@@ -432,13 +432,22 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const std::vector<double>& lb = sb.log_densities;
   if (view.color_density)
     DrawDensityBar(layout.centre.x + layout.width / 2 - 70 * px, layout.centre.y, px, list);
-  auto color = [&](int i) {
-    if (!view.color_density) return colors_[i];
-    double from = la[i], to = lb[i];
-    if (!std::isfinite(from)) from = to;
-    if (!std::isfinite(to)) to = from;
-    return ColorOfDensity(std::exp2(Lerp(from, to, state.s)));
-  };
+  // Coloured by density, every point's colour is worked out first, in id order, eight at a time
+  // (one at a time in the loop below they were ~2.6 ms of triangle_formulas' 20k-point frame)
+  thread_local std::vector<double> relative;
+  thread_local std::vector<Rgba> by_density;
+  if (view.color_density) {
+    relative.resize(n);
+    by_density.resize(n);
+    for (int i = 0; i < n; ++i) {
+      double from = la[i], to = lb[i];
+      if (!std::isfinite(from)) from = to;
+      if (!std::isfinite(to)) to = from;
+      relative[i] = std::exp2(Lerp(from, to, state.s));
+    }
+    ColorsOfDensity(relative.data(), relative.size(), by_density.data());
+  }
+  const std::vector<Rgba>& point_colors = view.color_density ? by_density : colors_;
   const Highlight& hl = scene.highlight;
   DotBatch dots, emphasised;
   dots.outline = std::max(0.7f, 0.2f * radius);
@@ -453,7 +462,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     if (k + kAhead < order.size()) {
       const int ahead = order[k + kAhead];
       __builtin_prefetch(&on_screen[ahead]);
-      if (!view.color_density) __builtin_prefetch(&colors_[ahead]);
+      __builtin_prefetch(&point_colors[ahead]);
     }
     const int i = order[k];
     if (!shown[i]) continue;
@@ -465,7 +474,7 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     Dot& dot = (emphasise ? emphasised : dots).dots.emplace_back();
     dot.p = on_screen[i];
     dot.radius = radius * scale;
-    dot.color = color(i);
+    dot.color = point_colors[i];
     if (emphasise)
       dot.radius *= hl.radius_scale;
     else if (!hl.ids.empty() && hl.dim_others)
