@@ -13,6 +13,15 @@
 namespace warpreel {
 namespace {
 
+// OKLab to linear sRGB (Ottosson 2020): (L, a, b) to the cone responses' cube roots, then the
+// cubes to red, green and blue. Both the scalar and the vector path take these, term by term in
+// this order.
+constexpr double kLmsOfLab[3][2] = {
+    {0.3963377774, 0.2158037573}, {-0.1055613458, -0.0638541728}, {-0.0894841775, -1.2914855480}};
+constexpr double kRgbOfLms[3][3] = {{4.0767416621, -3.3077115913, 0.2309699292},
+                                    {-1.2684380046, 2.6097574011, -0.3413193965},
+                                    {-0.0041960863, -0.7034186147, 1.7076147010}};
+
 double EncodeSrgb(double linear) {
   linear = std::clamp(linear, 0.0, 1.0);
   return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
@@ -21,15 +30,17 @@ double EncodeSrgb(double linear) {
 }  // namespace
 
 Rgba OklabToSrgb(double L, double a, double b) {
-  double l = L + 0.3963377774 * a + 0.2158037573 * b;
-  double m = L - 0.1055613458 * a - 0.0638541728 * b;
-  double s = L - 0.0894841775 * a - 1.2914855480 * b;
-  l = l * l * l, m = m * m * m, s = s * s * s;
-  double r = 4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s;
-  double g = -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s;
-  double bl = -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s;
-  return {static_cast<float>(EncodeSrgb(r)), static_cast<float>(EncodeSrgb(g)),
-          static_cast<float>(EncodeSrgb(bl)), 1.0f};
+  // (L - k a as L + (-k) a: the same double)
+  double lms[3];
+  for (int i = 0; i < 3; ++i) {
+    const double c = L + kLmsOfLab[i][0] * a + kLmsOfLab[i][1] * b;
+    lms[i] = c * c * c;
+  }
+  float rgb[3];
+  for (int i = 0; i < 3; ++i)
+    rgb[i] = static_cast<float>(
+        EncodeSrgb(kRgbOfLms[i][0] * lms[0] + kRgbOfLms[i][1] * lms[1] + kRgbOfLms[i][2] * lms[2]));
+  return {rgb[0], rgb[1], rgb[2], 1.0f};
 }
 
 namespace {
@@ -41,10 +52,15 @@ double ScaleOf(double relative) {
   return std::clamp(std::log2(relative) / (2 * kDensityLog2Range) + 0.5, 0.0, 1.0);
 }
 
+// Along the scale: hue = 2 pi (kHue0 - kHueSpan t), lightness kL0 + kLSpan t, chroma
+// kChroma0 + kChromaSpan |t - 1/2|
+constexpr double kHue0 = 0.70, kHueSpan = 0.58, kL0 = 0.42, kLSpan = 0.50, kChroma0 = 0.13,
+                 kChromaSpan = 0.04;
+
 Rgba ColorOfScale(double t) {
-  double hue = 2 * Pi<double> * (0.70 - 0.58 * t);
-  double L = 0.42 + 0.50 * t;
-  double chroma = 0.13 + 0.04 * std::abs(t - 0.5);
+  double hue = 2 * Pi<double> * (kHue0 - kHueSpan * t);
+  double L = kL0 + kLSpan * t;
+  double chroma = kChroma0 + kChromaSpan * std::abs(t - 0.5);
   return OklabToSrgb(L, chroma * std::cos(hue), chroma * std::sin(hue));
 }
 
@@ -117,35 +133,31 @@ WARPREEL_AVX512 std::size_t ColorsOfScaleAvx512(const double* t, std::size_t n, 
   for (; i + 8 <= n; i += 8) {
     const __m512d tv = _mm512_loadu_pd(t + i);
     const __m512d hue = _mm512_mul_pd(
-        two_pi, _mm512_sub_pd(_mm512_set1_pd(0.70), _mm512_mul_pd(_mm512_set1_pd(0.58), tv)));
-    const __m512d L = _mm512_add_pd(_mm512_set1_pd(0.42), _mm512_mul_pd(_mm512_set1_pd(0.50), tv));
-    const __m512d chroma = _mm512_add_pd(
-        _mm512_set1_pd(0.13),
-        _mm512_mul_pd(_mm512_set1_pd(0.04), _mm512_abs_pd(_mm512_sub_pd(tv, _mm512_set1_pd(0.5)))));
+        two_pi, _mm512_sub_pd(_mm512_set1_pd(kHue0), _mm512_mul_pd(_mm512_set1_pd(kHueSpan), tv)));
+    const __m512d L = _mm512_add_pd(_mm512_set1_pd(kL0), _mm512_mul_pd(_mm512_set1_pd(kLSpan), tv));
+    const __m512d chroma =
+        _mm512_add_pd(_mm512_set1_pd(kChroma0),
+                      _mm512_mul_pd(_mm512_set1_pd(kChromaSpan),
+                                    _mm512_abs_pd(_mm512_sub_pd(tv, _mm512_set1_pd(0.5)))));
     const __m512d a = _mm512_mul_pd(chroma, _ZGVeN8v_cos(hue));
     const __m512d b = _mm512_mul_pd(chroma, _ZGVeN8v_sin(hue));
-    const auto cube = [&](double ka, double kb) WARPREEL_AVX512 {
-      const __m512d c = _mm512_add_pd(_mm512_add_pd(L, _mm512_mul_pd(_mm512_set1_pd(ka), a)),
-                                      _mm512_mul_pd(_mm512_set1_pd(kb), b));
-      return _mm512_mul_pd(_mm512_mul_pd(c, c), c);
-    };
-    const __m512d l = cube(0.3963377774, 0.2158037573);
-    const __m512d m = cube(-0.1055613458, -0.0638541728);
-    const __m512d s = cube(-0.0894841775, -1.2914855480);
-    const auto mix = [&](double kl, double km, double ks) WARPREEL_AVX512 {
-      return _mm512_add_pd(
-          _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(kl), l), _mm512_mul_pd(_mm512_set1_pd(km), m)),
-          _mm512_mul_pd(_mm512_set1_pd(ks), s));
-    };
+    __m512d lms[3];
+    for (int c = 0; c < 3; ++c) {
+      const __m512d root =
+          _mm512_add_pd(_mm512_add_pd(L, _mm512_mul_pd(_mm512_set1_pd(kLmsOfLab[c][0]), a)),
+                        _mm512_mul_pd(_mm512_set1_pd(kLmsOfLab[c][1]), b));
+      lms[c] = _mm512_mul_pd(_mm512_mul_pd(root, root), root);
+    }
     const __m512d e = _mm512_set1_pd(0x1p-40);
     __mmask8 ok = 0xFF;
     alignas(32) float channel[3][8];
-    _mm256_store_ps(channel[0],
-                    EncodeSrgbAvx512(mix(4.0767416621, -3.3077115913, 0.2309699292), e, ok));
-    _mm256_store_ps(channel[1],
-                    EncodeSrgbAvx512(mix(-1.2684380046, 2.6097574011, -0.3413193965), e, ok));
-    _mm256_store_ps(channel[2],
-                    EncodeSrgbAvx512(mix(-0.0041960863, -0.7034186147, 1.7076147010), e, ok));
+    for (int c = 0; c < 3; ++c) {
+      const __m512d linear =
+          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(kRgbOfLms[c][0]), lms[0]),
+                                      _mm512_mul_pd(_mm512_set1_pd(kRgbOfLms[c][1]), lms[1])),
+                        _mm512_mul_pd(_mm512_set1_pd(kRgbOfLms[c][2]), lms[2]));
+      _mm256_store_ps(channel[c], EncodeSrgbAvx512(linear, e, ok));
+    }
     for (int k = 0; k < 8; ++k)
       out[i + k] = ok >> k & 1 ? Rgba{channel[0][k], channel[1][k], channel[2][k], 1.0f}
                                : ColorOfScale(t[i + k]);

@@ -262,7 +262,7 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
   if (const int x0 = std::max(0, static_cast<int>(left)),
       x1 = std::min(width_, static_cast<int>(left) + columns);
       x0 < x1 && std::size_t(x1 - x0) * 4 * (row1 - row0) <= kFetchedFillBytes)
-    FetchBox(image, x0, x1, row0, row1);
+    FetchRows(image, x0, x1, row0, row1, /*whole_rows=*/true);
   // Each edge adds, to the cells of each row it crosses, the signed area between it and the
   // cell's right side (the accumulation rasterizer of font-rs, after stb_truetype): a row's
   // running sum is then the area of the shape in each pixel, exact

@@ -1,6 +1,7 @@
 #pragma once
 // Rasterises a DrawList into an ARGB32 image with Cairo (lines, text, rectangles) and a sprite
 // blitter for dots (Cairo's arc+fill per dot is ten times too slow for 10k dots).
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -29,23 +30,15 @@ struct Image {
 
 /// Asks for the pixels [x0, x1) x [y0, y1) of image ahead of a blend into them: each row's first
 /// and last pixel (a small shape's row is one or two cache lines; rows a frame's row apart are a
-/// pattern no hardware prefetcher follows). The box must lie inside the image.
-inline void FetchRows(const Image& image, int x0, int x1, int y0, int y1) {
+/// pattern no hardware prefetcher follows), or with whole_rows every cache line of each row (a
+/// shape whose rows are longer than two lines but too short for the hardware's prefetch, as a
+/// grid cell's). The box must lie inside the image.
+inline void FetchRows(const Image& image, int x0, int x1, int y0, int y1, bool whole_rows = false) {
   if (x0 >= x1) return;
+  const int step = whole_rows ? 16 : std::max(1, x1 - 1 - x0);  // 16 pixels: a cache line
   for (int y = y0; y < y1; ++y) {
     const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
-    __builtin_prefetch(row + 4 * x0, 1);
-    __builtin_prefetch(row + 4 * (x1 - 1), 1);
-  }
-}
-
-/// FetchRows for every cache line of each row (a shape whose rows are longer than two lines but
-/// too short for the hardware's prefetch, as a grid cell's).
-inline void FetchBox(const Image& image, int x0, int x1, int y0, int y1) {
-  if (x0 >= x1) return;
-  for (int y = y0; y < y1; ++y) {
-    const std::uint8_t* row = image.pixels.data() + std::size_t(y) * image.stride;
-    for (int x = x0; x < x1; x += 16) __builtin_prefetch(row + 4 * x, 1);
+    for (int x = x0; x < x1 - 1; x += step) __builtin_prefetch(row + 4 * x, 1);
     __builtin_prefetch(row + 4 * (x1 - 1), 1);
   }
 }
