@@ -16,7 +16,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
-  libavcodec libavformat libavutil libswscale libavfilter)
+  libavcodec libavformat libavutil libswscale)
+# libavfilter's headers only: the module loads the library when it writes a GIF (gif_encoder.cpp)
+pkg_check_modules(LIBAVFILTER REQUIRED libavfilter)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_package(glm REQUIRED)
@@ -46,7 +48,7 @@ add_custom_command(
 
 # The encoder module: all that needs libav, loaded by warpreel the first time it writes or reads
 # a video (see src/encode/module.h), so the commands that draw stills start without libav's
-# 150 libraries. Hidden visibility keeps its definitions apart from warpreel's loader, which
+# 130 libraries. Hidden visibility keeps its definitions apart from warpreel's loader, which
 # defines the same API names and calls through the module's table.
 file(GLOB WARPREEL_ENCODE_SOURCES CONFIGURE_DEPENDS src/encode/*.cpp)
 list(FILTER WARPREEL_ENCODE_SOURCES EXCLUDE REGEX ".*/loader\\.cpp$")
@@ -54,7 +56,8 @@ add_library(warpreel_encode SHARED ${WARPREEL_ENCODE_SOURCES})
 set_target_properties(warpreel_encode PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(warpreel_encode PRIVATE src)
-target_link_libraries(warpreel_encode PRIVATE PkgConfig::LIBAV fmt::fmt Threads::Threads)
+target_include_directories(warpreel_encode PRIVATE ${LIBAVFILTER_INCLUDE_DIRS})
+target_link_libraries(warpreel_encode PRIVATE PkgConfig::LIBAV fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 if(NOT WARPREEL_SANITIZE)
   target_link_options(warpreel_encode PRIVATE -Wl,--no-undefined)
 endif()

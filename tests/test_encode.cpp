@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <link.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -100,6 +101,23 @@ std::string FfprobeStream(const fs::path& path) {
     ::pclose(pipe);
   }
   return out;
+}
+
+/// Whether a shared library whose path contains name is loaded in this process.
+bool Loaded(const std::string& name) {
+  struct Search {
+    const std::string* name;
+    bool found = false;
+  } search{&name};
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* data) {
+        auto* s = static_cast<Search*>(data);
+        if (info->dlpi_name && std::string(info->dlpi_name).find(*s->name) != std::string::npos)
+          s->found = true;
+        return 0;
+      },
+      &search);
+  return search.found;
 }
 
 EncodeSettings Small(int fps = 15) {
@@ -253,6 +271,17 @@ TEST_CASE("GIF loops forever with exact delays and one palette for all frames", 
       CHECK(int(rgb[3 * i + 1]) == int(p >> 8 & 0xFF));
       CHECK(int(rgb[3 * i + 2]) == int(p & 0xFF));
     }
+}
+
+// (ctest runs each test case in a process of its own, so nothing before this one wrote a GIF)
+TEST_CASE("libavfilter and its libraries are loaded for a GIF only", "[encode]") {
+  TempDir dir("filters");
+  Encode(dir / "clip.mp4", VideoFormat::Mp4, Small(10), MovingGradient(64, 48, 3));
+  CHECK(Loaded("libx264"));
+  CHECK_FALSE(Loaded("libavfilter"));
+  Encode(dir / "clip.gif", VideoFormat::Gif, Small(10), MovingGradient(64, 48, 3));
+  CHECK(Loaded("libavfilter"));
+  CHECK(ProbeVideo((dir / "clip.gif").string(), true).frames == 3);
 }
 
 TEST_CASE("GIF refuses rates its 1/100 s delays cannot play", "[encode]") {

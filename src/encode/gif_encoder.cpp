@@ -2,22 +2,83 @@
 // holding frames: pass 0 only adds each frame to palettegen's colour histogram, pass 1 maps each
 // frame to the palette as it arrives and encodes it.
 #include <array>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <type_traits>
 #include <utility>
+
+#include <dlfcn.h>
 
 #include <fmt/format.h>
 
 extern "C" {
+#include <libavfilter/avfilter.h>
 #include <libavfilter/buffersink.h>
 #include <libavfilter/buffersrc.h>
+#include <libavutil/macros.h>
 #include <libavutil/pixdesc.h>
 }
 
 #include "encode/convert.h"
 #include "encode/formats.h"
+#include "encode/libav.h"
 #include "encode/muxer.h"
 
 namespace warpreel {
 namespace {
+
+// libavfilter is loaded by the first GIF, not with the module: its own 70-odd libraries were a
+// third of loading the module (~30 of ~90 ms of one core) at the start of every MP4 render.
+struct AvFilter {
+  decltype(&avfilter_graph_alloc) graph_alloc = nullptr;
+  decltype(&avfilter_graph_free) graph_free = nullptr;
+  decltype(&avfilter_graph_config) graph_config = nullptr;
+  decltype(&avfilter_graph_create_filter) graph_create_filter = nullptr;
+  decltype(&avfilter_get_by_name) get_by_name = nullptr;
+  decltype(&avfilter_link) link = nullptr;
+  decltype(&av_buffersrc_add_frame_flags) buffersrc_add_frame_flags = nullptr;
+  decltype(&av_buffersink_get_frame) buffersink_get_frame = nullptr;
+};
+
+const AvFilter& Filters() {
+  static AvFilter f;
+  static std::string failure;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // The library this module was compiled against: the soname carries the major version
+    const char* soname = "libavfilter.so." AV_STRINGIFY(LIBAVFILTER_VERSION_MAJOR);
+    void* handle = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      failure = fmt::format("writing a GIF needs {}: {}", soname, dlerror());
+      return;
+    }
+    bool found = true;
+    const auto bind = [&](auto& fn, const char* name) {
+      fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(handle, name));
+      if (!fn) {
+        found = false;
+        if (failure.empty()) failure = fmt::format("{} has no {}", soname, name);
+      }
+    };
+    bind(f.graph_alloc, "avfilter_graph_alloc");
+    bind(f.graph_free, "avfilter_graph_free");
+    bind(f.graph_config, "avfilter_graph_config");
+    bind(f.graph_create_filter, "avfilter_graph_create_filter");
+    bind(f.get_by_name, "avfilter_get_by_name");
+    bind(f.link, "avfilter_link");
+    bind(f.buffersrc_add_frame_flags, "av_buffersrc_add_frame_flags");
+    bind(f.buffersink_get_frame, "av_buffersink_get_frame");
+    if (!found) f = AvFilter{};
+  });
+  if (!f.graph_alloc) throw EncodeError(failure);
+  return f;
+}
+
+struct FilterGraphDeleter {
+  void operator()(AVFilterGraph* g) const { Filters().graph_free(&g); }
+};
+using FilterGraphPtr = std::unique_ptr<AVFilterGraph, FilterGraphDeleter>;
 
 // GIF stores each frame's delay in 1/100 s, and browsers play delays under 2/100 s as 1/10 s.
 // The delays are exact where 100 / fps is an integer: fps 1, 2, 4, 5, 10, 20, 25 and 50. Other
@@ -41,19 +102,20 @@ std::string DitherOption(std::string_view dither) {
 AVFilterContext* AddFilter(AVFilterGraph* graph, const char* filter, const char* name,
                            const std::string& args) {
   AVFilterContext* context = nullptr;
-  av::Check(avfilter_graph_create_filter(&context, avfilter_get_by_name(filter), name, args.c_str(),
-                                         nullptr, graph),
-            fmt::format("setting up the GIF filter {}={}", filter, args));
+  const AvFilter& f = Filters();
+  av::Check(
+      f.graph_create_filter(&context, f.get_by_name(filter), name, args.c_str(), nullptr, graph),
+      fmt::format("setting up the GIF filter {}={}", filter, args));
   return context;
 }
 
 void Link(AVFilterContext* from, AVFilterContext* to, unsigned to_pad = 0) {
-  av::Check(avfilter_link(from, 0, to, to_pad), "linking the GIF filters");
+  av::Check(Filters().link(from, 0, to, to_pad), "linking the GIF filters");
 }
 
 /// A filter graph fed frames by buffer sources and read from one buffer sink.
 struct Graph {
-  av::FilterGraphPtr graph{avfilter_graph_alloc()};
+  FilterGraphPtr graph{Filters().graph_alloc()};
   AVFilterContext* frames = nullptr;   ///< our RGB frames go in here
   AVFilterContext* palette = nullptr;  ///< pass 1: the palette from pass 0
   AVFilterContext* sink = nullptr;
@@ -66,12 +128,12 @@ std::string SourceArgs(int width, int height, int fps) {
 
 void Configure(Graph& g) {
   g.graph->nb_threads = 1;  // neither filter is threaded; keep it so
-  av::Check(avfilter_graph_config(g.graph.get(), nullptr), "configuring the GIF filters");
+  av::Check(Filters().graph_config(g.graph.get(), nullptr), "configuring the GIF filters");
 }
 
 void Push(AVFilterContext* source, AVFrame* frame) {
   // PUSH runs the graph now, so frames never queue up inside it.
-  av::Check(av_buffersrc_add_frame_flags(source, frame, AV_BUFFERSRC_FLAG_PUSH),
+  av::Check(Filters().buffersrc_add_frame_flags(source, frame, AV_BUFFERSRC_FLAG_PUSH),
             "filtering a GIF frame");
 }
 
@@ -155,7 +217,8 @@ class GifEncoder final : public VideoEncoder {
     Push(stats_.frames, nullptr);
     av::FramePtr palette(av_frame_alloc());
     if (!palette) throw EncodeError("out of memory allocating a frame");
-    av::Check(av_buffersink_get_frame(stats_.sink, palette.get()), "building the GIF palette");
+    av::Check(Filters().buffersink_get_frame(stats_.sink, palette.get()),
+              "building the GIF palette");
     stats_.graph.reset();
     return palette;
   }
@@ -181,7 +244,7 @@ class GifEncoder final : public VideoEncoder {
 
   void Drain() {
     for (;;) {
-      const int err = av_buffersink_get_frame(map_.sink, filtered_.get());
+      const int err = Filters().buffersink_get_frame(map_.sink, filtered_.get());
       if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
       av::Check(err, "mapping a GIF frame to the palette");
       muxer_.Send(filtered_.get());

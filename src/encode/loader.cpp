@@ -62,7 +62,7 @@ const EncodeApi& Api() {
 }  // namespace
 
 void PreloadEncodeModule() {
-  // Loading and relocating the module and libav's 160-odd libraries takes ~100 ms of one core;
+  // Loading and relocating the module and libav's 130-odd libraries takes 60-80 ms of one core;
   // started at once, it runs while the scene is read and laid out instead of after. (While it
   // runs, a thread's first thread_local with a destructor waits for it: glibc registers those
   // under the loader's lock.) The future waits for the thread at exit.

@@ -1,8 +1,9 @@
 #pragma once
 // The encoder module: everything that needs libav (encoding, decoding, remuxing) is built into
 // libwarpreel_encode.so, which warpreel loads the first time it writes or reads a video. libav
-// pulls in some 150 shared libraries (every codec FFmpeg was built with); loading them took
+// pulls in some 130 shared libraries (every codec FFmpeg was built with); loading them took
 // about 0.2 s of every start, which `warpreel stage`, `check` and `list` no longer pay.
+// libavfilter, with 30 more, is loaded by the first GIF only (src/encode/gif_encoder.cpp).
 //
 // The module exports one function, warpreel_encode_api, returning this table; warpreel's own
 // definitions of the encode API (src/encode/loader.cpp) call through it. Both sides are built
