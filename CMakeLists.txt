@@ -112,6 +112,9 @@ add_library(warpreel_app STATIC ${WARPREEL_APP_SOURCES})
 target_link_libraries(warpreel_app PUBLIC warpreel_serve warpreel_bench warpreel_engine CLI11::CLI11)
 add_executable(warpreel src/app/main.cpp)
 target_link_libraries(warpreel PRIVATE warpreel_app)
+if(WARPREEL_SANITIZE)
+  target_sources(warpreel PRIVATE src/sanitize_defaults.cpp)
+endif()
 
 enable_testing()
 include(CTest)
@@ -119,6 +122,9 @@ include(Catch)
 file(GLOB WARPREEL_TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
 # test_yuv checks the module's colour conversion against swscale directly
 add_executable(warpreel_tests tests/main.cpp ${WARPREEL_TEST_SOURCES} src/encode/yuv.cpp)
+if(WARPREEL_SANITIZE)
+  target_sources(warpreel_tests PRIVATE src/sanitize_defaults.cpp)
+endif()
 target_link_libraries(warpreel_tests PRIVATE warpreel_app Catch2::Catch2
   PkgConfig::LIBAV PkgConfig::CAIRO)
 target_compile_definitions(warpreel_tests PRIVATE
