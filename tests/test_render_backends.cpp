@@ -696,6 +696,36 @@ TEST_CASE("the AVX-512 and the portable mask blend give the same pixels and dama
   CHECK_FALSE(one.damage.dirty(75 / Damage::kTileWidth, 24 / Damage::kTileHeight));  // a corner
 }
 
+TEST_CASE("BlendConstant is BlendCoverage of a run of one coverage byte", "[render]") {
+  // Every coverage byte, runs of 1 to 40 pixels (every tail of the sixteen-pixel steps), opaque
+  // and translucent colours, over random pixels; the last runs end at the end of the pixels
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0, 1);
+  constexpr int kPixels = 64;
+  std::vector<std::uint8_t> under(4 * kPixels);
+  for (std::uint8_t& byte : under) byte = static_cast<std::uint8_t>(rng() % 256);
+  int wrong = 0, runs = 0;
+  for (int coverage = 0; coverage < 256; ++coverage) {
+    const Rgba color{u(rng), u(rng), u(rng), coverage % 3 == 0 ? 1.0f : u(rng)};
+    const std::uint32_t argb = PremultipliedArgb(color);
+    const int n = 1 + coverage % 40;
+    const int at = coverage % 5 == 0 ? kPixels - n : int(rng() % (kPixels - n + 1));
+    std::vector<std::uint8_t> fast = under, portable = under, expected = under;
+    const std::uint8_t* ends[3] = {fast.data() + fast.size(), portable.data() + portable.size(),
+                                   expected.data() + expected.size()};
+    const std::vector<std::uint8_t> cover(n, static_cast<std::uint8_t>(coverage));
+    BlendConstant(fast.data() + 4 * at, n, static_cast<std::uint8_t>(coverage), argb, ends[0]);
+    BlendConstant(portable.data() + 4 * at, n, static_cast<std::uint8_t>(coverage), argb, ends[1],
+                  /*portable=*/true);
+    BlendCoverage(expected.data() + 4 * at, cover.data(), n, argb, ends[2], /*portable=*/true);
+    wrong += fast != expected || portable != expected;
+    runs += expected != under || coverage == 0;
+  }
+  CHECK(wrong == 0);
+  CHECK(runs >
+        250);  // (a run at a low coverage of a dark colour may leave its pixels as they were)
+}
+
 TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[render]") {
   // Random polylines of short and long pieces, steep and shallow, thin and wide, dashed or not,
   // open and closed, some leaving the frame; rows of 1 to 16 and more pixels

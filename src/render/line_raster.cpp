@@ -107,6 +107,35 @@ WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int 
 #pragma GCC diagnostic pop
 #endif
 
+/// The end of the run of all-zero bits from acc[from], eight cells at a time, up to to (the cells
+/// from there on, fewer than eight, are left to the caller).
+int ZeroRun(const float* acc, int from, int to) {
+  int next = from;
+  while (next + 8 <= to) {
+    std::uint64_t pairs[4];
+    std::memcpy(pairs, acc + next, sizeof pairs);
+    if (pairs[0] | pairs[1] | pairs[2] | pairs[3]) break;
+    next += 8;
+  }
+  return next;
+}
+
+#if defined(__x86_64__)
+/// ZeroRun sixteen cells at a time, stopping at the first cell with a bit set.
+WARPREEL_AVX512 int ZeroRunAvx512(const float* acc, int from, int to) {
+  int next = from;
+  for (; next + 16 <= to; next += 16) {
+    const __m512i v = _mm512_loadu_si512(acc + next);
+    if (const __mmask16 set = _mm512_test_epi32_mask(v, v)) return next + __builtin_ctz(set);
+  }
+  return next;
+}
+#else
+int ZeroRunAvx512(const float* acc, int from, int to) {
+  return ZeroRun(acc, from, to);
+}
+#endif
+
 }  // namespace
 
 void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image& image) {
@@ -311,42 +340,74 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
       x = x_next;
     }
   }
-  // Each row's running sum, as bytes in the frame's coverage, over the frame's columns. Only
-  // cells near an edge hold an area: between them the sum holds, and its byte fills the run
+  // Each row's running sum is each pixel's coverage, blended row by row: only cells near an edge
+  // hold an area, between them the sum holds, and a run of one byte (a shape's inside) is blended
+  // as one constant (BlendConstant); the cells near edges go through the frame's coverage row,
+  // cleared after their blend. Each pixel is blended once, with its coverage, as the tile-by-tile
+  // blend of the strokes would.
   const int shift = static_cast<int>(left);
   const int c_lo = std::max(0, -shift), c_hi = std::min(columns, width_ - shift);
   // (a winding of 2 or more counts once: the nonzero rule)
   const auto area_byte = [](float sum) { return CoverageByte(std::min(1.0f, std::abs(sum))); };
+  const std::uint8_t* end = image.pixels.data() + image.pixels.size();
+#if defined(__x86_64__)
+  const bool avx512 = cpu::HasAvx512();
+#else
+  const bool avx512 = false;
+#endif
+  // The tiles inked, a row of tiles at a time: the columns its rows inked
+  int band = -1, band_lo = 0, band_hi = -1;
+  const auto mark_band = [&] {
+    if (image.damage.known && band_hi >= band_lo)
+      image.damage.mark(band_lo, band * Damage::kTileHeight, band_hi + 1,
+                        (band + 1) * Damage::kTileHeight);
+  };
   for (int y = row0; y < row1; ++y) {
     const float* acc = area_.data() + std::size_t(y - row0) * columns;
-    std::uint8_t* row = mask_.data() + std::size_t(y) * width_;  // column c is row[shift + c]
+    // column c is cover[shift + c] and the pixel at pixels + 4 * (shift + c)
+    std::uint8_t* cover = mask_.data() + std::size_t(y) * width_;
+    std::uint8_t* pixels = image.pixels.data() + std::size_t(y) * image.stride;
     float sum = 0;
     for (int c = 0; c < c_lo; ++c) sum += acc[c];
     int first = columns, last = -1;
+    int edge = -1;  // the first of the edge cells not blended yet
+    const auto blend_edges = [&](int to) {
+      if (edge < 0) return;
+      BlendCoverage(pixels + 4 * (shift + edge), cover + shift + edge, to - edge, argb, end);
+      std::fill(cover + shift + edge, cover + shift + to, 0);
+      edge = -1;
+    };
     for (int c = c_lo; c < c_hi;) {
-      int next = c;               // the run of zero areas from c (a -0 would only end a run early)
-      while (next + 8 <= c_hi) {  // eight at a time
-        std::uint64_t pairs[4];
-        std::memcpy(pairs, acc + next, sizeof pairs);
-        if (pairs[0] | pairs[1] | pairs[2] | pairs[3]) break;
-        next += 8;
-      }
+      // the run of zero areas from c (a -0 would only end a run early)
+      int next = avx512 ? ZeroRunAvx512(acc, c, c_hi) : ZeroRun(acc, c, c_hi);
       while (next < c_hi && acc[next] == 0) ++next;
       if (next > c) {
+        blend_edges(c);
         if (const std::uint8_t byte = area_byte(sum)) {
-          std::memset(row + shift + c, byte, next - c);
+          BlendConstant(pixels + 4 * (shift + c), next - c, byte, argb, end);
           first = std::min(first, c), last = next - 1;
         }
         c = next;
         continue;
       }
       sum += acc[c];
-      if ((row[shift + c] = area_byte(sum))) first = std::min(first, c), last = c;
+      if (const std::uint8_t byte = area_byte(sum)) {
+        if (edge < 0) edge = c;
+        cover[shift + c] = byte;
+        first = std::min(first, c), last = c;
+      }
       ++c;
     }
-    if (last >= 0) touch(y, shift + first, shift + last);
+    blend_edges(c_hi);
+    if (last < 0) continue;
+    if (const int tile_row = y / Damage::kTileHeight; tile_row != band) {
+      mark_band();
+      band = tile_row, band_lo = shift + first, band_hi = shift + last;
+    } else {
+      band_lo = std::min(band_lo, shift + first), band_hi = std::max(band_hi, shift + last);
+    }
   }
-  blend(argb, image);
+  mark_band();
   return true;
 }
 

@@ -33,6 +33,11 @@ PixelBox StrokeReach(const Polyline& line, int width, int height);
 void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint32_t argb,
                    const std::uint8_t* end, bool portable = false);
 
+/// BlendCoverage of n pixels that all have the coverage byte coverage (a filled shape's inside):
+/// the same pixels, with the coverage's products worked out once and sixteen pixels a step.
+void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb,
+                   const std::uint8_t* end, bool portable = false);
+
 class StrokeMasks {
  public:
   /// Lines whose box is larger than this many pixels are not masked (say so by returning false);
