@@ -395,32 +395,6 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     world_of = &moved;
   }
   const std::vector<Vec3>& world = *world_of;
-  // Each point's place on screen, worked out here in id order: the dots are made in depth order,
-  // and reading the world points there, scattered over 240 kB, waited on memory for each one
-  thread_local std::vector<Vec2f> on_screen;
-  thread_local std::vector<std::uint8_t> shown;  // (non-finite points are not drawn)
-  on_screen.resize(n);
-  shown.resize(n);
-  bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend
-  for (int i = 0; i < n; ++i) {
-    const Vec3& w = world[i];
-    double depth = frame.Depth(w);
-    // (a NaN would break the sort's ordering; such points are not drawn anyway)
-    if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
-    const std::uint64_t key = KeyOfDepth(depth);
-    sorted = sorted && !(i > 0 && key < depth_keys[i - 1]);
-    depth_keys[i] = key;
-    shown[i] = std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z);
-    if (shown[i]) on_screen[i] = Vec2f(frame.Project(w));
-  }
-  // Planar stages seen from above have one depth: the id order is already sorted
-  if (sorted) {
-    order.resize(n);
-    std::iota(order.begin(), order.end(), 0);
-  } else {
-    SortByDepth(depth_keys, order);
-  }
-
   double base =
       view.dot_radius > 0 ? view.dot_radius : 4.6 * std::pow(1024.0 / std::max(n, 1), 0.25);
   float radius = std::max(2.2f, static_cast<float>(std::clamp(base, 1.5, 9.0)) * px);
@@ -449,36 +423,59 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   }
   const std::vector<Rgba>& point_colors = view.color_density ? by_density : colors_;
   const Highlight& hl = scene.highlight;
+  const bool dim_others = !hl.ids.empty() && hl.dim_others;
+  // Each point's depth key and its whole dot (place on screen, size, colour), worked out here in
+  // id order, reading every array in turn; the dots are then copied into their batches in depth
+  // order, one read of a dot each (made there, each dot read its place, sizes, colour and flag
+  // from five arrays scattered over 200 kB, each a wait on memory)
+  thread_local std::vector<Dot> made;
+  thread_local std::vector<std::uint8_t> shown;  // (non-finite points are not drawn)
+  made.resize(n);
+  shown.resize(n);
+  bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend
+  for (int i = 0; i < n; ++i) {
+    const Vec3& w = world[i];
+    double depth = frame.Depth(w);
+    // (a NaN would break the sort's ordering; such points are not drawn anyway)
+    if (std::isnan(depth)) depth = -std::numeric_limits<double>::infinity();
+    const std::uint64_t key = KeyOfDepth(depth);
+    sorted = sorted && !(i > 0 && key < depth_keys[i - 1]);
+    depth_keys[i] = key;
+    shown[i] = std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z);
+    if (!shown[i]) continue;
+    Dot& dot = made[i];
+    dot.p = Vec2f(frame.Project(w));
+    const float scale = static_cast<float>(
+        Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
+    dot.radius = radius * scale;
+    dot.color = point_colors[i];
+    if (highlighted_[i] != 0)
+      dot.radius *= hl.radius_scale;
+    else if (dim_others)
+      dot.color.a = 0.35f;
+  }
+  // Planar stages seen from above have one depth: the id order is already sorted
+  if (sorted) {
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0);
+  } else {
+    SortByDepth(depth_keys, order);
+  }
+
   DotBatch dots, emphasised;
   dots.outline = std::max(0.7f, 0.2f * radius);
   emphasised.outline = std::max(1.2f, 0.3f * radius);
   emphasised.outline_color = {1, 1, 1, 0.95f};
   dots.dots.reserve(n);
-  // In depth order the points' colours and places are read all over their arrays (160 kB of
-  // colours for 10k points, which the frame's pixels evict from the cache between frames): each
-  // was a wait on memory. Those of the point kAhead on are fetched while this one is made.
+  // In depth order the dots lie all over their array (280 kB for 10k points, which the frame's
+  // pixels evict from the cache between frames): the one kAhead on is fetched while this one is
+  // copied
   constexpr std::size_t kAhead = 16;
   for (std::size_t k = 0; k < order.size(); ++k) {
-    if (k + kAhead < order.size()) {
-      const int ahead = order[k + kAhead];
-      __builtin_prefetch(&on_screen[ahead]);
-      __builtin_prefetch(&point_colors[ahead]);
-    }
+    if (k + kAhead < order.size()) __builtin_prefetch(&made[order[k + kAhead]]);
     const int i = order[k];
     if (!shown[i]) continue;
-    float scale = static_cast<float>(
-        Lerp(size_a.empty() ? 1.0 : size_a[i], size_b.empty() ? 1.0 : size_b[i], state.s));
-    const bool emphasise = highlighted_[i] != 0;
-    // Written field by field where it goes: a Dot put together on the stack and copied was read
-    // back before its parts' stores had landed, a stall per dot
-    Dot& dot = (emphasise ? emphasised : dots).dots.emplace_back();
-    dot.p = on_screen[i];
-    dot.radius = radius * scale;
-    dot.color = point_colors[i];
-    if (emphasise)
-      dot.radius *= hl.radius_scale;
-    else if (!hl.ids.empty() && hl.dim_others)
-      dot.color.a = 0.35f;
+    (highlighted_[i] != 0 ? emphasised : dots).dots.push_back(made[i]);
   }
   list.items.emplace_back(std::move(dots));
   if (!emphasised.dots.empty()) list.items.emplace_back(std::move(emphasised));
