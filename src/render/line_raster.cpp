@@ -8,6 +8,7 @@
 #endif
 
 #include "pixels/cpu.h"
+#include "render/blend_avx512.h"
 #include "render/raster_color.h"
 #include "render/stroke_masks.h"
 
@@ -105,6 +106,43 @@ WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int 
   }
 }
 #pragma GCC diagnostic pop
+#endif
+
+#if defined(__x86_64__)
+/// A tile's blend: its rows' coverage (a row of the frame's mask apart) over its pixels, eight
+/// pixels at a time wherever their eight coverage bytes are not all zero, as BlendCoverage blends
+/// them (coverage 0 leaves a pixel exactly as it was, so a group's bare pixels may be blended
+/// too), clearing the coverage after. A thin line inks a few pixels of each of a tile's rows:
+/// one test per group of eight instead of a scan for the row's first and last ink and a run's
+/// blend. The pixels are read with a plain load wherever 32 bytes lie before end.
+template <bool kOpaque>
+WARPREEL_AVX512 void BlendTileAvx512(std::uint8_t* cover, std::size_t cover_stride,
+                                     std::uint8_t* pixels, std::size_t stride, int columns,
+                                     int rows, std::uint32_t argb, const std::uint8_t* end) {
+  namespace v = avx512;
+  const v::Color color = v::ColorOf(argb);
+  // (each coverage byte spread over its pixel's four words, as Spread8)
+  const __m256i order = _mm256_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,  //
+                                         4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7);
+  for (int r = 0; r < rows; ++r, cover += cover_stride, pixels += stride) {
+    for (int g = 0; g < columns; g += 8) {
+      // (fewer than eight only in a tile cut by the frame's right edge: the bytes past it are the
+      // next row's)
+      const int left = std::min(8, columns - g);
+      std::uint64_t word = 0;
+      std::memcpy(&word, cover + g, left);
+      if (!word) continue;
+      std::memset(cover + g, 0, left);
+      const __m512i spread = _mm512_cvtepu8_epi16(
+          _mm256_shuffle_epi8(_mm256_set1_epi64x(static_cast<long long>(word)), order));
+      std::uint8_t* p = pixels + 4 * g;
+      const __mmask32 bytes =
+          left == 8 ? ~__mmask32(0) : static_cast<__mmask32>((std::uint64_t(1) << (4 * left)) - 1);
+      const __m512i under = end - p >= 32 ? v::Widen32(p) : v::Widen(p, bytes);
+      v::Store(p, bytes, v::Over<kOpaque>(under, spread, color));
+    }
+  }
+}
 #endif
 
 /// The end of the run of all-zero bits from acc[from], eight cells at a time, up to to (the cells
@@ -213,7 +251,7 @@ void LineRaster::touch(int y, int col0, int col1) {
     if (!tiles_[tile_row + c]) tiles_[tile_row + c] = 1, touched_.push_back(tile_row + c);
 }
 
-void LineRaster::blend(std::uint32_t argb, Image& image) {
+void LineRaster::blend(std::uint32_t argb, Image& image, bool portable) {
   // A line's tiles lie along it, each on rows of its own, a frame's row (7.7 kB at 1080p) apart:
   // no prefetcher guesses the next one, so each row was a wait on memory. The rows of the tile
   // kAhead tiles on are fetched while this one is blended.
@@ -229,11 +267,28 @@ void LineRaster::blend(std::uint32_t argb, Image& image) {
     FetchRows(image, b.x0, b.x1, b.y0, b.y1);
   };
   for (std::size_t k = 0; k < std::min(kAhead, touched_.size()); ++k) fetch(touched_[k]);
+#if defined(__x86_64__)
+  const bool fast = !portable && cpu::HasAvx512();
+  const std::uint8_t* end = image.pixels.data() + image.pixels.size();
+#else
+  (void)portable;
+#endif
   for (std::size_t k = 0; k < touched_.size(); ++k) {
     const int tile = touched_[k];
     if (k + kAhead < touched_.size()) fetch(touched_[k + kAhead]);
     tiles_[tile] = 0;
     const auto [x0, y0, x1, y1] = box(tile);
+#if defined(__x86_64__)
+    if (fast) {
+      (argb >> 24 == 255
+           ? BlendTileAvx512<true>
+           : BlendTileAvx512<false>)(mask_.data() + std::size_t(y0) * width_ + x0, width_,
+                                     image.pixels.data() + std::size_t(y0) * image.stride + 4 * x0,
+                                     image.stride, x1 - x0, y1 - y0, argb, end);
+      if (image.damage.known) image.damage.mark(x0, y0, x1, y1);
+      continue;
+    }
+#endif
     for (int y = y0; y < y1; ++y) {
       std::uint8_t* cover = mask_.data() + std::size_t(y) * width_ + x0;
       // Only the row's columns with ink are blended (pixels of coverage 0 between them stay as
@@ -448,7 +503,7 @@ void LineRaster::draw(const Polyline& line, Image& image, bool portable) {
   }
   const float half_width = 0.5f * line.width;
   for (const Piece& piece : pieces_) cover(piece, half_width, portable, image);
-  blend(argb, image);
+  blend(argb, image, portable);
 }
 
 }  // namespace warpreel

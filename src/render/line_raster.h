@@ -47,7 +47,9 @@ class LineRaster {
     bool cap_start = false, cap_end = false;
   };
   void cover(const Piece& piece, float half_width, bool portable, const Image& image);
-  void blend(std::uint32_t argb, Image& image);
+  /// Blends the frame's coverage in the tiles touched (portable: one run a row, without AVX-512)
+  /// and clears it.
+  void blend(std::uint32_t argb, Image& image, bool portable);
   void resize(const Image& image);
   /// Marks the tiles of row y's columns col0..col1 as touched by the current shape.
   void touch(int y, int col0, int col1);
