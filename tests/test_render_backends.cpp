@@ -766,6 +766,43 @@ TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[
   CHECK(fast.pixels == portable.pixels);
 }
 
+TEST_CASE("the fill's AVX-512 and portable rows give the same pixels and damage", "[render]") {
+  // Random shapes, convex and not, of 3 to 40 points, opaque and translucent, small and large,
+  // some across the frame's edges, some into its bottom-right corner (runs and edge cells that
+  // end within a step of the end of the pixels), over a frame of random greys
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(0, 1);
+  Image fast{301, 203, 4 * 301, std::vector<std::uint8_t>(std::size_t(4) * 301 * 203), {}};
+  for (std::size_t i = 0; i < fast.pixels.size(); i += 4) {
+    const auto grey = static_cast<std::uint8_t>(rng() % 256);
+    fast.pixels[i] = fast.pixels[i + 1] = fast.pixels[i + 2] = grey, fast.pixels[i + 3] = 255;
+  }
+  fast.damage.reset(301, 203, 0);
+  const Image background = fast;
+  Image portable = fast;
+  LineRaster a, b;
+  for (int i = 0; i < 120; ++i) {
+    Polyline shape;
+    const bool corner = i % 10 == 0;
+    const Vec2f centre = corner ? Vec2f(296, 199) : Vec2f(340 * u(rng) - 20, 240 * u(rng) - 20);
+    const float size = i % 3 == 0 ? 2 + 6 * u(rng) : 10 + 90 * u(rng);
+    const int n = 3 + int(rng() % 38);
+    for (int k = 0; k < n; ++k) {
+      const float angle = 2 * kPi * (k + 0.8f * u(rng)) / n;
+      const float r = size * (i % 4 == 1 ? 0.3f + 0.7f * u(rng) : 1.0f);
+      shape.points.push_back(centre + r * Vec2f(std::cos(angle), std::sin(angle)));
+    }
+    shape.width = 0, shape.closed = true;
+    shape.fill = {u(rng), u(rng), u(rng), i % 5 == 0 ? 1.0f : 0.1f + 0.9f * u(rng)};
+    CHECK(a.fill(shape, fast));
+    CHECK(b.fill(shape, portable, /*portable=*/true));
+  }
+  CHECK(fast.pixel(300, 202) != background.pixel(300, 202));
+  CHECK(fast.pixels != background.pixels);
+  CHECK(fast.pixels == portable.pixels);
+  CHECK(fast.damage.tiles == portable.damage.tiles);
+}
+
 TEST_CASE("shapes filled by the raster keep the area and edges of Cairo's fill", "[render]") {
   // A warped grid's shaded cell (24 points, curved edges), a thin sliver, a concave star, a shape
   // across the frame's left and bottom edges, one wider than the frame, a tiny one inside a pixel

@@ -109,6 +109,25 @@ WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int 
 #endif
 
 #if defined(__x86_64__)
+/// The group of left (1-8) pixels at p blended with the coverage bytes of word (the first left,
+/// the rest zero) as BlendCoverage blends them. The pixels are read with a plain load wherever
+/// 32 bytes lie before end; only the group's are written.
+template <bool kOpaque>
+WARPREEL_AVX512 inline void BlendGroup(std::uint8_t* p, std::uint64_t word, int left,
+                                       const avx512::Color& color, const std::uint8_t* end) {
+  // (each coverage byte spread over its pixel's four words, as Spread8)
+  const __m256i order = _mm256_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,  //
+                                         4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7);
+  const __m512i spread = _mm512_cvtepu8_epi16(
+      _mm256_shuffle_epi8(_mm256_set1_epi64x(static_cast<long long>(word)), order));
+  const __mmask32 bytes =
+      left == 8 ? ~__mmask32(0) : static_cast<__mmask32>((std::uint64_t(1) << (4 * left)) - 1);
+  const __m512i under = end - p >= 32 ? avx512::Widen32(p) : avx512::Widen(p, bytes);
+  avx512::Store(p, bytes, avx512::Over<kOpaque>(under, spread, color));
+}
+#endif
+
+#if defined(__x86_64__)
 /// A tile's blend: its rows' coverage (a row of the frame's mask apart) over its pixels, eight
 /// pixels at a time wherever their eight coverage bytes are not all zero, as BlendCoverage blends
 /// them (coverage 0 leaves a pixel exactly as it was, so a group's bare pixels may be blended
@@ -121,9 +140,6 @@ WARPREEL_AVX512 void BlendTileAvx512(std::uint8_t* cover, std::size_t cover_stri
                                      int rows, std::uint32_t argb, const std::uint8_t* end) {
   namespace v = avx512;
   const v::Color color = v::ColorOf(argb);
-  // (each coverage byte spread over its pixel's four words, as Spread8)
-  const __m256i order = _mm256_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,  //
-                                         4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7);
   for (int r = 0; r < rows; ++r, cover += cover_stride, pixels += stride) {
     for (int g = 0; g < columns; g += 8) {
       // (fewer than eight only in a tile cut by the frame's right edge: the bytes past it are the
@@ -133,13 +149,7 @@ WARPREEL_AVX512 void BlendTileAvx512(std::uint8_t* cover, std::size_t cover_stri
       std::memcpy(&word, cover + g, left);
       if (!word) continue;
       std::memset(cover + g, 0, left);
-      const __m512i spread = _mm512_cvtepu8_epi16(
-          _mm256_shuffle_epi8(_mm256_set1_epi64x(static_cast<long long>(word)), order));
-      std::uint8_t* p = pixels + 4 * g;
-      const __mmask32 bytes =
-          left == 8 ? ~__mmask32(0) : static_cast<__mmask32>((std::uint64_t(1) << (4 * left)) - 1);
-      const __m512i under = end - p >= 32 ? v::Widen32(p) : v::Widen(p, bytes);
-      v::Store(p, bytes, v::Over<kOpaque>(under, spread, color));
+      BlendGroup<kOpaque>(pixels + 4 * g, word, left, color, end);
     }
   }
 }
@@ -158,19 +168,162 @@ int ZeroRun(const float* acc, int from, int to) {
   return next;
 }
 
-#if defined(__x86_64__)
-/// ZeroRun sixteen cells at a time, stopping at the first cell with a bit set.
-WARPREEL_AVX512 int ZeroRunAvx512(const float* acc, int from, int to) {
-  int next = from;
-  for (; next + 16 <= to; next += 16) {
-    const __m512i v = _mm512_loadu_si512(acc + next);
-    if (const __mmask16 set = _mm512_test_epi32_mask(v, v)) return next + __builtin_ctz(set);
+/// A filled shape's rows, from their cells' accumulated areas to the frame's pixels.
+struct FillRowsJob {
+  const float* area;  ///< rows row0..row1 of `columns` cells; column c is the frame's shift + c
+  int columns, row0, row1, shift;
+  int c_lo, c_hi;        ///< the columns inside the frame
+  std::uint8_t* mask;    ///< the frame's coverage rows, zero; a row's edge cells are staged there
+  int mask_width;        ///< the frame's width
+  std::uint8_t* pixels;  ///< the frame's
+  std::size_t stride;
+  Damage* damage;  ///< null if not known
+};
+
+/// Each row's running sum is each pixel's coverage: only cells near an edge hold an area,
+/// between them the sum holds, and a run of one byte (a shape's inside) is blended as one
+/// constant (ops.run); the cells near edges are staged in the frame's coverage row and blended
+/// from there (ops.edges, which clears them). Each pixel is blended once, with its coverage, as
+/// the tile-by-tile blend of the strokes would. ops.next(acc, c, to): the first cell from c with
+/// a nonzero area (by its bits or as a float: a -0 ending a run early only makes a cell of the
+/// run's own coverage an edge cell), or to.
+template <class Ops>
+[[gnu::always_inline]] inline void FillRows(const FillRowsJob& job, Ops& ops) {
+  const int shift = job.shift, columns = job.columns, c_lo = job.c_lo, c_hi = job.c_hi;
+  // (a winding of 2 or more counts once: the nonzero rule)
+  const auto area_byte = [](float sum) { return CoverageByte(std::min(1.0f, std::abs(sum))); };
+  // The tiles inked, a row of tiles at a time: the columns its rows inked
+  int band = -1, band_lo = 0, band_hi = -1;
+  const auto mark_band = [&] {
+    if (job.damage && band_hi >= band_lo)
+      job.damage->mark(band_lo, band * Damage::kTileHeight, band_hi + 1,
+                       (band + 1) * Damage::kTileHeight);
+  };
+  for (int y = job.row0; y < job.row1; ++y) {
+    const float* acc = job.area + std::size_t(y - job.row0) * columns;
+    // column c is cover[shift + c] and the pixel at pixels + 4 * (shift + c)
+    std::uint8_t* cover = job.mask + std::size_t(y) * job.mask_width;
+    std::uint8_t* pixels = job.pixels + std::size_t(y) * job.stride;
+    float sum = 0;
+    for (int c = 0; c < c_lo; ++c) sum += acc[c];
+    int first = columns, last = -1;
+    int edge = -1;  // the first of the edge cells not blended yet
+    const auto blend_edges = [&](int to) {
+      if (edge < 0) return;
+      ops.edges(pixels + 4 * (shift + edge), cover + shift + edge, to - edge);
+      edge = -1;
+    };
+    for (int c = c_lo; c < c_hi;) {
+      const int next = ops.next(acc, c, c_hi);
+      if (next > c) {
+        blend_edges(c);
+        if (const std::uint8_t byte = area_byte(sum)) {
+          ops.run(pixels + 4 * (shift + c), next - c, byte);
+          first = std::min(first, c), last = next - 1;
+        }
+        c = next;
+        continue;
+      }
+      sum += acc[c];
+      if (const std::uint8_t byte = area_byte(sum)) {
+        if (edge < 0) edge = c;
+        cover[shift + c] = byte;
+        first = std::min(first, c), last = c;
+      }
+      ++c;
+    }
+    blend_edges(c_hi);
+    if (last < 0) continue;
+    if (const int tile_row = y / Damage::kTileHeight; tile_row != band) {
+      mark_band();
+      band = tile_row, band_lo = shift + first, band_hi = shift + last;
+    } else {
+      band_lo = std::min(band_lo, shift + first), band_hi = std::max(band_hi, shift + last);
+    }
   }
-  return next;
+  mark_band();
 }
-#else
-int ZeroRunAvx512(const float* acc, int from, int to) {
-  return ZeroRun(acc, from, to);
+
+/// FillRows' steps through BlendCoverage and BlendConstant.
+struct PortableFillOps {
+  std::uint32_t argb;
+  const std::uint8_t* end;
+  int next(const float* acc, int c, int to) const {
+    int next = ZeroRun(acc, c, to);
+    while (next < to && acc[next] == 0) ++next;
+    return next;
+  }
+  void edges(std::uint8_t* d, std::uint8_t* cover, int n) const {
+    BlendCoverage(d, cover, n, argb, end, /*portable=*/true);
+    std::fill(cover, cover + n, 0);
+  }
+  void run(std::uint8_t* d, int n, std::uint8_t byte) const {
+    BlendConstant(d, n, byte, argb, end, /*portable=*/true);
+  }
+};
+
+#if defined(__x86_64__)
+/// FillRows' steps in AVX-512, inlined into one function with the colour's vectors: the cells'
+/// areas sixteen at a time by their bits; edge cells eight pixels a step as BlendCoverage blends
+/// them; a run as BlendConstant blends it (its terms kept from the last run of the same byte).
+template <bool kOpaque>
+struct Avx512FillOps {
+  avx512::Color color;
+  std::uint8_t channel[4];
+  const std::uint8_t* end;
+  int last_byte = -1;
+  __m512i keep, add_even, add_odd;
+
+  WARPREEL_AVX512 int next(const float* acc, int c, int to) const {
+    for (; c < to; c += 16) {
+      const __mmask16 live =
+          to - c >= 16 ? __mmask16(0xffff) : static_cast<__mmask16>((1u << (to - c)) - 1);
+      const __m512i v = _mm512_maskz_loadu_epi32(live, acc + c);
+      if (const __mmask16 set = _mm512_test_epi32_mask(v, v)) return c + __builtin_ctz(set);
+    }
+    return to;
+  }
+  WARPREEL_AVX512 void edges(std::uint8_t* d, std::uint8_t* cover, int n) const {
+    for (int g = 0; g < n; g += 8) {
+      const int left = std::min(8, n - g);
+      std::uint64_t word = 0;
+      std::memcpy(&word, cover + g, left);
+      std::memset(cover + g, 0, left);
+      BlendGroup<kOpaque>(d + 4 * g, word, left, color, end);
+    }
+  }
+  WARPREEL_AVX512 void run(std::uint8_t* d, int n, std::uint8_t byte) {
+    if (byte != last_byte) {  // BlendConstant's terms for this coverage
+      last_byte = byte;
+      const std::uint8_t a = channel[3];
+      keep = _mm512_set1_epi16(static_cast<short>(255 - Div255(byte * a)));
+      std::uint32_t share[4];
+      for (int k = 0; k < 4; ++k) share[k] = Div255(byte * channel[k]);
+      add_even = _mm512_set1_epi32(static_cast<int>(share[0] | share[2] << 16));
+      add_odd = _mm512_set1_epi32(static_cast<int>(share[1] | share[3] << 16));
+    }
+    const __m512i low = _mm512_set1_epi16(0x00ff);
+    for (int x = 0; x < n; x += 16) {
+      const int left = std::min(16, n - x);
+      const __mmask64 bytes = left == 16 ? ~__mmask64(0) : (__mmask64(1) << (4 * left)) - 1;
+      std::uint8_t* p = d + 4 * x;
+      const __m512i under =
+          end - p >= 64 ? _mm512_loadu_si512(p) : _mm512_maskz_loadu_epi8(bytes, p);
+      const __m512i e = _mm512_add_epi16(
+          avx512::Div255(_mm512_mullo_epi16(_mm512_and_si512(under, low), keep)), add_even);
+      const __m512i o = _mm512_add_epi16(
+          avx512::Div255(_mm512_mullo_epi16(_mm512_srli_epi16(under, 8), keep)), add_odd);
+      _mm512_mask_storeu_epi8(p, bytes, _mm512_or_si512(e, _mm512_slli_epi16(o, 8)));
+    }
+  }
+};
+
+template <bool kOpaque>
+WARPREEL_AVX512 void FillRowsAvx512(const FillRowsJob& job, std::uint32_t argb,
+                                    const std::uint8_t* end) {
+  Avx512FillOps<kOpaque> ops{avx512::ColorOf(argb), {}, end, -1, {}, {}, {}};
+  std::memcpy(ops.channel, &argb, 4);
+  FillRows(job, ops);
 }
 #endif
 
@@ -322,7 +475,7 @@ void LineRaster::resize(const Image& image) {
   tiles_.assign(std::size_t(columns_) * rows, 0);
 }
 
-bool LineRaster::fill(const Polyline& line, Image& image) {
+bool LineRaster::fill(const Polyline& line, Image& image, bool portable) {
   if (!HasFill(line)) return true;
   const std::uint32_t argb = PremultipliedArgb(line.fill);
   if (argb >> 24 == 0) return true;
@@ -395,74 +548,29 @@ bool LineRaster::fill(const Polyline& line, Image& image) {
       x = x_next;
     }
   }
-  // Each row's running sum is each pixel's coverage, blended row by row: only cells near an edge
-  // hold an area, between them the sum holds, and a run of one byte (a shape's inside) is blended
-  // as one constant (BlendConstant); the cells near edges go through the frame's coverage row,
-  // cleared after their blend. Each pixel is blended once, with its coverage, as the tile-by-tile
-  // blend of the strokes would.
+  // Each row's running sum is each pixel's coverage, blended row by row (FillRows)
   const int shift = static_cast<int>(left);
-  const int c_lo = std::max(0, -shift), c_hi = std::min(columns, width_ - shift);
-  // (a winding of 2 or more counts once: the nonzero rule)
-  const auto area_byte = [](float sum) { return CoverageByte(std::min(1.0f, std::abs(sum))); };
+  const FillRowsJob job{area_.data(),
+                        columns,
+                        row0,
+                        row1,
+                        shift,
+                        std::max(0, -shift),
+                        std::min(columns, width_ - shift),
+                        mask_.data(),
+                        width_,
+                        image.pixels.data(),
+                        std::size_t(image.stride),
+                        image.damage.known ? &image.damage : nullptr};
   const std::uint8_t* end = image.pixels.data() + image.pixels.size();
 #if defined(__x86_64__)
-  const bool avx512 = cpu::HasAvx512();
-#else
-  const bool avx512 = false;
-#endif
-  // The tiles inked, a row of tiles at a time: the columns its rows inked
-  int band = -1, band_lo = 0, band_hi = -1;
-  const auto mark_band = [&] {
-    if (image.damage.known && band_hi >= band_lo)
-      image.damage.mark(band_lo, band * Damage::kTileHeight, band_hi + 1,
-                        (band + 1) * Damage::kTileHeight);
-  };
-  for (int y = row0; y < row1; ++y) {
-    const float* acc = area_.data() + std::size_t(y - row0) * columns;
-    // column c is cover[shift + c] and the pixel at pixels + 4 * (shift + c)
-    std::uint8_t* cover = mask_.data() + std::size_t(y) * width_;
-    std::uint8_t* pixels = image.pixels.data() + std::size_t(y) * image.stride;
-    float sum = 0;
-    for (int c = 0; c < c_lo; ++c) sum += acc[c];
-    int first = columns, last = -1;
-    int edge = -1;  // the first of the edge cells not blended yet
-    const auto blend_edges = [&](int to) {
-      if (edge < 0) return;
-      BlendCoverage(pixels + 4 * (shift + edge), cover + shift + edge, to - edge, argb, end);
-      std::fill(cover + shift + edge, cover + shift + to, 0);
-      edge = -1;
-    };
-    for (int c = c_lo; c < c_hi;) {
-      // the run of zero areas from c (a -0 would only end a run early)
-      int next = avx512 ? ZeroRunAvx512(acc, c, c_hi) : ZeroRun(acc, c, c_hi);
-      while (next < c_hi && acc[next] == 0) ++next;
-      if (next > c) {
-        blend_edges(c);
-        if (const std::uint8_t byte = area_byte(sum)) {
-          BlendConstant(pixels + 4 * (shift + c), next - c, byte, argb, end);
-          first = std::min(first, c), last = next - 1;
-        }
-        c = next;
-        continue;
-      }
-      sum += acc[c];
-      if (const std::uint8_t byte = area_byte(sum)) {
-        if (edge < 0) edge = c;
-        cover[shift + c] = byte;
-        first = std::min(first, c), last = c;
-      }
-      ++c;
-    }
-    blend_edges(c_hi);
-    if (last < 0) continue;
-    if (const int tile_row = y / Damage::kTileHeight; tile_row != band) {
-      mark_band();
-      band = tile_row, band_lo = shift + first, band_hi = shift + last;
-    } else {
-      band_lo = std::min(band_lo, shift + first), band_hi = std::max(band_hi, shift + last);
-    }
+  if (!portable && cpu::HasAvx512()) {
+    (argb >> 24 == 255 ? FillRowsAvx512<true> : FillRowsAvx512<false>)(job, argb, end);
+    return true;
   }
-  mark_band();
+#endif
+  PortableFillOps ops{argb, end};
+  FillRows(job, ops);
   return true;
 }
 

@@ -31,8 +31,9 @@ class LineRaster {
   /// Fills line's inside (HasFill; the nonzero rule, closed whether line.closed or not) with
   /// line.fill onto image, each pixel's coverage the exact area of the shape inside it, marking
   /// the tiles inked in image.damage. False, with nothing drawn, for a shape wider than the
-  /// raster takes (kMaxFillWidth): the caller fills it by other means.
-  bool fill(const Polyline& line, Image& image);
+  /// raster takes (kMaxFillWidth): the caller fills it by other means. The same pixels with
+  /// portable (no vector instructions; for tests) as without.
+  bool fill(const Polyline& line, Image& image, bool portable = false);
 
   /// The widest shape fill() takes, px.
   static constexpr int kMaxFillWidth = 8192;
