@@ -108,6 +108,25 @@ WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int 
 #pragma GCC diagnostic pop
 #endif
 
+/// The left (1-8) coverage bytes at cover as a word (the rest zero), and those bytes cleared
+/// (unless all zero and skip_zero); a whole group's by one load and one store, not a call.
+[[gnu::always_inline]] inline std::uint64_t TakeCoverage(std::uint8_t* cover, int left,
+                                                         bool skip_zero) {
+  std::uint64_t word = 0;
+  if (left == 8)
+    std::memcpy(&word, cover, 8);
+  else
+    for (int k = 0; k < left; ++k) word |= std::uint64_t(cover[k]) << (8 * k);
+  if (skip_zero && !word) return 0;
+  if (left == 8) {
+    const std::uint64_t zero = 0;
+    std::memcpy(cover, &zero, 8);
+  } else {
+    for (int k = 0; k < left; ++k) cover[k] = 0;
+  }
+  return word;
+}
+
 #if defined(__x86_64__)
 /// The group of left (1-8) pixels at p blended with the coverage bytes of word (the first left,
 /// the rest zero) as BlendCoverage blends them. The pixels are read with a plain load wherever
@@ -145,10 +164,8 @@ WARPREEL_AVX512 void BlendTileAvx512(std::uint8_t* cover, std::size_t cover_stri
       // (fewer than eight only in a tile cut by the frame's right edge: the bytes past it are the
       // next row's)
       const int left = std::min(8, columns - g);
-      std::uint64_t word = 0;
-      std::memcpy(&word, cover + g, left);
+      const std::uint64_t word = TakeCoverage(cover + g, left, /*skip_zero=*/true);
       if (!word) continue;
-      std::memset(cover + g, 0, left);
       BlendGroup<kOpaque>(pixels + 4 * g, word, left, color, end);
     }
   }
@@ -286,10 +303,8 @@ struct Avx512FillOps {
   WARPREEL_AVX512 void edges(std::uint8_t* d, std::uint8_t* cover, int n) const {
     for (int g = 0; g < n; g += 8) {
       const int left = std::min(8, n - g);
-      std::uint64_t word = 0;
-      std::memcpy(&word, cover + g, left);
-      std::memset(cover + g, 0, left);
-      BlendGroup<kOpaque>(d + 4 * g, word, left, color, end);
+      BlendGroup<kOpaque>(d + 4 * g, TakeCoverage(cover + g, left, /*skip_zero=*/false), left,
+                          color, end);
     }
   }
   WARPREEL_AVX512 void run(std::uint8_t* d, int n, std::uint8_t byte) {
@@ -318,9 +333,10 @@ struct Avx512FillOps {
   }
 };
 
+// (flattened: FillRows and the steps in one function, the colour's vectors in registers)
 template <bool kOpaque>
-WARPREEL_AVX512 void FillRowsAvx512(const FillRowsJob& job, std::uint32_t argb,
-                                    const std::uint8_t* end) {
+[[gnu::flatten]] WARPREEL_AVX512 void FillRowsAvx512(const FillRowsJob& job, std::uint32_t argb,
+                                                     const std::uint8_t* end) {
   Avx512FillOps<kOpaque> ops{avx512::ColorOf(argb), {}, end, -1, {}, {}, {}};
   std::memcpy(ops.channel, &argb, 4);
   FillRows(job, ops);
