@@ -697,8 +697,8 @@ TEST_CASE("the AVX-512 and the portable mask blend give the same pixels and dama
 }
 
 TEST_CASE("BlendConstant is BlendCoverage of a run of one coverage byte", "[render]") {
-  // Every coverage byte, runs of 1 to 40 pixels (every tail of the sixteen-pixel steps), opaque
-  // and translucent colours, over random pixels; the last runs end at the end of the pixels
+  // Every coverage byte, runs of 1 to 40 pixels, opaque and translucent colours, over random
+  // pixels (the fills' vector runs are held to this by the fill test below)
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(0, 1);
   constexpr int kPixels = 64;
@@ -709,16 +709,13 @@ TEST_CASE("BlendConstant is BlendCoverage of a run of one coverage byte", "[rend
     const Rgba color{u(rng), u(rng), u(rng), coverage % 3 == 0 ? 1.0f : u(rng)};
     const std::uint32_t argb = PremultipliedArgb(color);
     const int n = 1 + coverage % 40;
-    const int at = coverage % 5 == 0 ? kPixels - n : int(rng() % (kPixels - n + 1));
-    std::vector<std::uint8_t> fast = under, portable = under, expected = under;
-    const std::uint8_t* ends[3] = {fast.data() + fast.size(), portable.data() + portable.size(),
-                                   expected.data() + expected.size()};
+    const int at = int(rng() % (kPixels - n + 1));
+    std::vector<std::uint8_t> constant = under, expected = under;
     const std::vector<std::uint8_t> cover(n, static_cast<std::uint8_t>(coverage));
-    BlendConstant(fast.data() + 4 * at, n, static_cast<std::uint8_t>(coverage), argb, ends[0]);
-    BlendConstant(portable.data() + 4 * at, n, static_cast<std::uint8_t>(coverage), argb, ends[1],
-                  /*portable=*/true);
-    BlendCoverage(expected.data() + 4 * at, cover.data(), n, argb, ends[2], /*portable=*/true);
-    wrong += fast != expected || portable != expected;
+    BlendConstant(constant.data() + 4 * at, n, static_cast<std::uint8_t>(coverage), argb);
+    BlendCoverage(expected.data() + 4 * at, cover.data(), n, argb,
+                  expected.data() + expected.size(), /*portable=*/true);
+    wrong += constant != expected;
     runs += expected != under || coverage == 0;
   }
   CHECK(wrong == 0);

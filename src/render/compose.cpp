@@ -426,8 +426,8 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const bool dim_others = !hl.ids.empty() && hl.dim_others;
   // Each point's depth key and its whole dot (place on screen, size, colour), worked out here in
   // id order, reading every array in turn; the dots are then copied into their batches in depth
-  // order, one read of a dot each (made there, each dot read its place, sizes, colour and flag
-  // from five arrays scattered over 200 kB, each a wait on memory)
+  // order, one read of a dot each (made in depth order, each dot read its place, sizes, colour
+  // and flag from five arrays scattered over 200 kB, each a wait on memory)
   thread_local std::vector<Dot> made;
   thread_local std::vector<std::uint8_t> shown;  // (non-finite points are not drawn)
   made.resize(n);

@@ -274,9 +274,7 @@ struct PortableFillOps {
     BlendCoverage(d, cover, n, argb, end, /*portable=*/true);
     std::fill(cover, cover + n, 0);
   }
-  void run(std::uint8_t* d, int n, std::uint8_t byte) const {
-    BlendConstant(d, n, byte, argb, end, /*portable=*/true);
-  }
+  void run(std::uint8_t* d, int n, std::uint8_t byte) const { BlendConstant(d, n, byte, argb); }
 };
 
 #if defined(__x86_64__)

@@ -48,27 +48,6 @@ WARPREEL_AVX512 void BlendRunAvx512(std::uint8_t* d, const std::uint8_t* cover, 
   }
 }
 
-/// BlendConstant sixteen pixels a step: each pixel's B and R bytes in the even bytes' words, G
-/// and A in the odd ones', so that one multiply takes 32 channels; Div255(c s) is a constant a
-/// channel. The pixels are read as BlendRunAvx512 reads them, and only the run's are written.
-WARPREEL_AVX512 void BlendConstantAvx512(std::uint8_t* d, int n, std::uint16_t keep,
-                                         std::uint32_t even, std::uint32_t odd,
-                                         const std::uint8_t* end) {
-  const __m512i low = _mm512_set1_epi16(0x00ff), k = _mm512_set1_epi16(static_cast<short>(keep));
-  const __m512i add_even = _mm512_set1_epi32(static_cast<int>(even));
-  const __m512i add_odd = _mm512_set1_epi32(static_cast<int>(odd));
-  for (int x = 0; x < n; x += 16) {
-    const int left = std::min(16, n - x);
-    const __mmask64 bytes = left == 16 ? ~__mmask64(0) : (__mmask64(1) << (4 * left)) - 1;
-    std::uint8_t* p = d + 4 * x;
-    const __m512i under = end - p >= 64 ? _mm512_loadu_si512(p) : _mm512_maskz_loadu_epi8(bytes, p);
-    const __m512i e = _mm512_add_epi16(
-        avx512::Div255(_mm512_mullo_epi16(_mm512_and_si512(under, low), k)), add_even);
-    const __m512i o = _mm512_add_epi16(
-        avx512::Div255(_mm512_mullo_epi16(_mm512_srli_epi16(under, 8), k)), add_odd);
-    _mm512_mask_storeu_epi8(p, bytes, _mm512_or_si512(e, _mm512_slli_epi16(o, 8)));
-  }
-}
 #endif
 
 std::uint64_t HashShape(const Polyline& line) {
@@ -99,8 +78,7 @@ void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint3
     for (int k = 0; k < 4; ++k) d[k] = OverByte(d[k], cover[x], channel[k], a);
 }
 
-void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb,
-                   const std::uint8_t* end, bool portable) {
+void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb) {
   if (n <= 0 || coverage == 0) return;
   std::uint8_t channel[4];
   std::memcpy(channel, &argb, 4);
@@ -109,14 +87,6 @@ void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t 
   const std::uint16_t keep = 255 - Div255(coverage * a);
   std::uint8_t share[4];
   for (int k = 0; k < 4; ++k) share[k] = static_cast<std::uint8_t>(Div255(coverage * channel[k]));
-#if defined(__x86_64__)
-  if (!portable && cpu::HasAvx512()) {
-    BlendConstantAvx512(d, n, keep, share[0] | std::uint32_t(share[2]) << 16,
-                        share[1] | std::uint32_t(share[3]) << 16, end);
-    return;
-  }
-#endif
-  (void)end;
   for (int x = 0; x < n; ++x, d += 4)
     for (int k = 0; k < 4; ++k) d[k] = static_cast<std::uint8_t>(share[k] + Div255(d[k] * keep));
 }

@@ -34,9 +34,9 @@ void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint3
                    const std::uint8_t* end, bool portable = false);
 
 /// BlendCoverage of n pixels that all have the coverage byte coverage (a filled shape's inside):
-/// the same pixels, with the coverage's products worked out once and sixteen pixels a step.
-void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb,
-                   const std::uint8_t* end, bool portable = false);
+/// the same pixels, with the coverage's products worked out once; one channel at a time (the
+/// line raster's fills have their own vector loop, tested against this).
+void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb);
 
 class StrokeMasks {
  public:
