@@ -284,7 +284,7 @@ struct PortableFillOps {
 template <bool kOpaque>
 struct Avx512FillOps {
   avx512::Color color;
-  std::uint8_t channel[4];
+  std::uint32_t argb;
   const std::uint8_t* end;
   int last_byte = -1;
   __m512i keep, add_even, add_odd;
@@ -308,12 +308,10 @@ struct Avx512FillOps {
   WARPREEL_AVX512 void run(std::uint8_t* d, int n, std::uint8_t byte) {
     if (byte != last_byte) {  // BlendConstant's terms for this coverage
       last_byte = byte;
-      const std::uint8_t a = channel[3];
-      keep = _mm512_set1_epi16(static_cast<short>(255 - Div255(byte * a)));
-      std::uint32_t share[4];
-      for (int k = 0; k < 4; ++k) share[k] = Div255(byte * channel[k]);
-      add_even = _mm512_set1_epi32(static_cast<int>(share[0] | share[2] << 16));
-      add_odd = _mm512_set1_epi32(static_cast<int>(share[1] | share[3] << 16));
+      const OverTerms t = TermsOf(byte, argb);
+      keep = _mm512_set1_epi16(static_cast<short>(t.keep));
+      add_even = _mm512_set1_epi32(static_cast<int>(t.share[0] | std::uint32_t(t.share[2]) << 16));
+      add_odd = _mm512_set1_epi32(static_cast<int>(t.share[1] | std::uint32_t(t.share[3]) << 16));
     }
     const __m512i low = _mm512_set1_epi16(0x00ff);
     for (int x = 0; x < n; x += 16) {
@@ -335,8 +333,7 @@ struct Avx512FillOps {
 template <bool kOpaque>
 [[gnu::flatten]] WARPREEL_AVX512 void FillRowsAvx512(const FillRowsJob& job, std::uint32_t argb,
                                                      const std::uint8_t* end) {
-  Avx512FillOps<kOpaque> ops{avx512::ColorOf(argb), {}, end, -1, {}, {}, {}};
-  std::memcpy(ops.channel, &argb, 4);
+  Avx512FillOps<kOpaque> ops{avx512::ColorOf(argb), argb, end, -1, {}, {}, {}};
   FillRows(job, ops);
 }
 #endif

@@ -4,6 +4,7 @@
 // #rrggbb in the SVG is exactly the colour blended into the frame.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #if defined(__x86_64__)
 #include <emmintrin.h>
@@ -72,6 +73,20 @@ inline std::uint32_t PremultipliedArgbFast(const Rgba& c) {
 inline std::uint8_t OverByte(std::uint8_t d, std::uint16_t c, std::uint8_t s, std::uint8_t a) {
   const std::uint16_t keep = 255 - Div255(c * a);
   return std::uint8_t(Div255(c * s) + Div255(d * keep));
+}
+
+/// OverByte's terms for one coverage c of the premultiplied colour argb, which do not depend on
+/// the pixel: OverByte(d, c, s_k, a) is share[k] + Div255(d * keep) for the k-th byte in memory.
+struct OverTerms {
+  std::uint16_t keep;
+  std::uint8_t share[4];
+};
+inline OverTerms TermsOf(std::uint8_t c, std::uint32_t argb) {
+  std::uint8_t channel[4];
+  std::memcpy(channel, &argb, 4);
+  OverTerms terms{static_cast<std::uint16_t>(255 - Div255(c * (argb >> 24))), {}};
+  for (int k = 0; k < 4; ++k) terms.share[k] = static_cast<std::uint8_t>(Div255(c * channel[k]));
+  return terms;
 }
 
 }  // namespace warpreel

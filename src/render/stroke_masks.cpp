@@ -47,7 +47,6 @@ WARPREEL_AVX512 void BlendRunAvx512(std::uint8_t* d, const std::uint8_t* cover, 
     v::Store(p, bytes, v::Over<kOpaque>(under, _mm512_cvtepu8_epi16(spread), color));
   }
 }
-
 #endif
 
 std::uint64_t HashShape(const Polyline& line) {
@@ -80,15 +79,10 @@ void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint3
 
 void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb) {
   if (n <= 0 || coverage == 0) return;
-  std::uint8_t channel[4];
-  std::memcpy(channel, &argb, 4);
-  const std::uint8_t a = argb >> 24;
-  // OverByte's terms for this coverage: Div255(c s) per channel, and the kept share of d
-  const std::uint16_t keep = 255 - Div255(coverage * a);
-  std::uint8_t share[4];
-  for (int k = 0; k < 4; ++k) share[k] = static_cast<std::uint8_t>(Div255(coverage * channel[k]));
+  const OverTerms t = TermsOf(coverage, argb);
   for (int x = 0; x < n; ++x, d += 4)
-    for (int k = 0; k < 4; ++k) d[k] = static_cast<std::uint8_t>(share[k] + Div255(d[k] * keep));
+    for (int k = 0; k < 4; ++k)
+      d[k] = static_cast<std::uint8_t>(t.share[k] + Div255(d[k] * t.keep));
 }
 
 PixelBox StrokeReach(const Polyline& line, int width, int height) {
