@@ -297,6 +297,145 @@ TEST_CASE("text renders the seed's math glyphs, anchored on the advance", "[rend
   CHECK(ink("bad \xff\xfe utf-8 \x01").first.sum > 5);  // drawn, not a stuck Cairo context
 }
 
+TEST_CASE("CairoSolidArgb is the word Cairo paints for every channel and alpha byte", "[render]") {
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
+  int wrong = 0, unlike_premultiplied = 0;
+  for (int a = 0; a < 256; ++a)
+    for (int v = 0; v < 256; ++v) {
+      // three channels, so each lands in every byte of the word once over the loop
+      const Rgba c{v / 255.0f, (255 - v) / 255.0f, ((v * 7) % 256) / 255.0f, a / 255.0f};
+      SetSourceColor(cr, c);
+      cairo_paint(cr);
+      cairo_surface_flush(surface);
+      std::uint32_t painted;
+      std::memcpy(&painted, cairo_image_surface_get_data(surface), 4);
+      wrong += painted != CairoSolidArgb(c);
+      unlike_premultiplied += painted != PremultipliedArgb(c);
+    }
+  cairo_destroy(cr);
+  cairo_surface_destroy(surface);
+  CHECK(wrong == 0);
+  CHECK(unlike_premultiplied > 0);  // the case for a word of its own
+}
+
+namespace {
+
+/// An opaque frame of random colours (premultiplied, as any opaque pixel is).
+Image NoiseImage(int width, int height, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  Image image{
+      width, height, 4 * width, std::vector<std::uint8_t>(std::size_t(4) * width * height), {}};
+  for (std::size_t i = 0; i < image.pixels.size(); i += 4) {
+    const std::uint32_t p = rng() | 0xff000000u;
+    std::memcpy(&image.pixels[i], &p, 4);
+  }
+  return image;
+}
+
+/// t drawn over image by painter: by Cairo alone, or through its glyph runs onto the image.
+void PaintText(TextPainter& painter, Image& image, const Text& t, bool blended) {
+  cairo_surface_t* surface = cairo_image_surface_create_for_data(
+      image.pixels.data(), CAIRO_FORMAT_ARGB32, image.width, image.height, image.stride);
+  cairo_t* cr = cairo_create(surface);
+  if (blended)
+    painter.draw(cr, t, image);
+  else
+    painter.draw(cr, t);
+  cairo_surface_flush(surface);
+  cairo_destroy(cr);
+  cairo_surface_destroy(surface);
+}
+
+}  // namespace
+
+TEST_CASE("text blended from its glyphs' coverage has Cairo's pixels", "[render]") {
+  // Glyphs whose images touch ("rn", "ff", "AV" at small sizes), math and bold, translucent and
+  // opaque colours, runs across the frame's edges, each drawn three times by the same painter
+  // (seen, made, kept) in three colours, over random pixels
+  const char* strings[] = {"N = 10000   ⟨L_o⟩ = 1.0122   exact 1.0000",
+                           "barycentric turn: fold-over",
+                           "WAVAW rnrn ffi ||| .,;:",
+                           "ω ∼ θ √ ₁ π α",
+                           "n",
+                           "   ",
+                           "bad \xff\xfe utf-8"};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0, 1);
+  TextPainter blended, cairo;
+  int cases = 0;
+  for (const char* s : strings)
+    for (int k = 0; k < 6; ++k) {
+      Text t;
+      t.utf8 = s;
+      t.size = 9 + 31 * u(rng);
+      t.bold = k % 2 == 1;
+      t.anchor = k % 3 == 0   ? TextAnchor::Left
+                 : k % 3 == 1 ? TextAnchor::Center
+                              : TextAnchor::Right;
+      t.p = {-40 + 400 * u(rng), -5 + 130 * u(rng)};
+      Image ours = NoiseImage(320, 120, 3 + k), theirs = ours;
+      for (int pass = 0; pass < 3; ++pass) {
+        t.color = pass == 1 ? Rgba{0.93f, 0.94f, 0.96f, u(rng)}
+                            : Rgba{u(rng), u(rng), u(rng), k % 2 ? 1.0f : u(rng)};
+        PaintText(blended, ours, t, true);
+        PaintText(cairo, theirs, t, false);
+        INFO("'" << s << "' size " << t.size << " at " << t.p.x << ", " << t.p.y << " pass "
+                 << pass);
+        CHECK(ours.pixels == theirs.pixels);
+        ++cases;
+      }
+    }
+  CHECK(cases == 126);
+  // Every run took our own way: a glyph's coverage, the layers of touching glyphs and Cairo's
+  // one-mask way each matched Cairo's pixels when the run was made (else Cairo draws it)
+  CHECK(blended.blended_runs() == 42);
+}
+
+TEST_CASE("a typeset label's formulas blended by our own code have Cairo's pixels", "[render]") {
+  auto label = std::make_shared<TypesetLabel>();
+  tex::Formula f;
+  tex::Path loop;  // a curved, a straight and a thin stroke, in ems
+  loop.move_to({0, -0.6});
+  loop.cubic_to({0.5, -0.9}, {0.9, -0.1}, {0.4, 0.1});
+  loop.line_to({0.05, 0.0});
+  loop.close();
+  tex::Path bar;
+  bar.move_to({0.5, -0.31});
+  bar.line_to({1.2, -0.31});
+  bar.line_to({1.2, -0.28});
+  bar.line_to({0.5, -0.28});
+  bar.close();
+  f.outlines = {loop, bar};
+  f.advance = 1.3;
+  label->formulas.push_back(f);
+  label->runs.push_back({0, "p = ", nullptr});
+  label->runs.push_back({1.4, "", &label->formulas[0]});
+  label->runs.push_back({1.4 + kMathScale * 1.3, ",  weight", nullptr});
+  label->advance = 5.5;
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(0, 1);
+  TextPainter blended, cairo;
+  for (int k = 0; k < 8; ++k) {
+    Text t;
+    t.utf8 = "p = $x$,  weight";
+    t.typeset = label;
+    t.size = 12 + 30 * u(rng);
+    t.anchor = k % 2 ? TextAnchor::Center : TextAnchor::Left;
+    t.p = {-30 + 300 * u(rng), 10 + 110 * u(rng)};
+    t.color = {u(rng), u(rng), u(rng), k % 3 ? u(rng) : 1.0f};
+    Image ours = NoiseImage(300, 130, 20 + k), theirs = ours;
+    for (int pass = 0; pass < 2; ++pass) {  // its text runs seen, then made
+      PaintText(blended, ours, t, true);
+      PaintText(cairo, theirs, t, false);
+      INFO("size " << t.size << " at " << t.p.x << ", " << t.p.y << " pass " << pass);
+      CHECK(ours.pixels == theirs.pixels);
+      CHECK(ours.pixels != NoiseImage(300, 130, 20 + k).pixels);
+    }
+  }
+}
+
 TEST_CASE("WritePng writes a PNG Cairo reads back, and fails loudly", "[render]") {
   const DrawList list = ManyDots(200, 0.5f, 3);
   Rasterizer raster;

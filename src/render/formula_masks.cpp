@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/raster_color.h"
 #include "render/raster_text.h"
+#include "render/stroke_masks.h"
 
 namespace warpreel {
 namespace {
@@ -72,6 +74,8 @@ const FormulaMasks::Mask& FormulaMasks::mask(const std::shared_ptr<const Typeset
       }
       cairo_destroy(c);
       cairo_surface_flush(m.surface.get());
+      m.runs = CoverageRuns(cairo_image_surface_get_data(m.surface.get()),
+                            cairo_image_surface_get_stride(m.surface.get()), width, height);
     }
   }
   return masks_.emplace(key, std::move(m)).first->second;
@@ -79,13 +83,20 @@ const FormulaMasks::Mask& FormulaMasks::mask(const std::shared_ptr<const Typeset
 
 std::optional<FormulaMasks::Box> FormulaMasks::draw(
     cairo_t* cr, const std::shared_ptr<const TypesetLabel>& label, const tex::Formula& formula,
-    double x, double y, double scale, const Rgba& color) {
+    double x, double y, double scale, const Rgba& color, Image* onto) {
   const double px = std::floor(x), py = std::floor(y);
   const Mask& m = mask(label, formula, scale, x - px, y - py);
   if (!m.surface) return std::nullopt;
-  SetSourceColor(cr, color);
   const double left = px + m.x0, top = py + m.y0;
-  cairo_mask_surface(cr, m.surface.get(), left, top);
+  // (a place Cairo's own compositing is left to: too far out for an int)
+  if (onto && std::abs(left) < 1e8 && std::abs(top) < 1e8) {
+    BlendCoverageRuns(*onto, cairo_image_surface_get_data(m.surface.get()),
+                      cairo_image_surface_get_stride(m.surface.get()), m.runs, int(left), int(top),
+                      CairoSolidArgb(color));
+  } else {
+    SetSourceColor(cr, color);
+    cairo_mask_surface(cr, m.surface.get(), left, top);
+  }
   return Box{left, top, left + cairo_image_surface_get_width(m.surface.get()),
              top + cairo_image_surface_get_height(m.surface.get())};
 }

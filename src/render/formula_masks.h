@@ -8,8 +8,11 @@
 #include <memory>
 #include <optional>
 #include <tuple>
+#include <vector>
 
 #include "render/drawlist.h"
+#include "render/raster.h"
+#include "render/stroke_masks.h"
 
 namespace warpreel {
 
@@ -24,9 +27,11 @@ class FormulaMasks {
   };
   /// Fills formula (of label) with its baseline's start at (x, y), scale px per em, in color;
   /// the same pixels whether its mask was made now or frames ago. None for an empty formula.
+  /// With onto (the image cr draws on, flushed), the mask is blended by our own code, to the
+  /// byte as Cairo composites it (pixman's "over" of a solid colour through an A8 mask).
   std::optional<Box> draw(cairo_t* cr, const std::shared_ptr<const TypesetLabel>& label,
                           const tex::Formula& formula, double x, double y, double scale,
-                          const Rgba& color);
+                          const Rgba& color, Image* onto = nullptr);
 
  private:
   struct Mask {
@@ -34,6 +39,7 @@ class FormulaMasks {
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface{
         nullptr, cairo_surface_destroy};
     int x0 = 0, y0 = 0;  ///< the mask's top left from the pixel holding the formula's origin
+    std::vector<CoverageRun> runs;  ///< of the surface's coverage
   };
   using Key = std::tuple<const tex::Formula*, double, double, double>;  // scale, offsets in px
   const Mask& mask(const std::shared_ptr<const TypesetLabel>& label, const tex::Formula& formula,

@@ -179,8 +179,11 @@ struct Rasterizer::Impl {
   }
   void draw(const Rect& rect) { DrawRect(cr.get(), rect, image.damage); }
   void draw(const Text& t) {
-    if (const auto ink = text.draw(cr.get(), t))
-      image.damage.mark(ink->x0, ink->y0, ink->x1, ink->y1, 2);  // antialiased glyph edges
+    // Blended by our own code, as the dots are, unless Cairo draws it after all
+    cairo_surface_flush(surface.get());
+    const auto ink = text.draw(cr.get(), t, image);
+    cairo_surface_mark_dirty(surface.get());
+    if (ink) image.damage.mark(ink->x0, ink->y0, ink->x1, ink->y1, 2);  // antialiased glyph edges
   }
 };
 
@@ -202,6 +205,7 @@ const Image& Rasterizer::draw(const DrawList& list) {
         fmt::format("Cairo failed to draw a frame: {}", cairo_status_to_string(status)));
   impl_->last_complete = true;
   impl_->strokes.end_frame();
+  impl_->text.end_frame();
   return impl_->image;
 }
 

@@ -45,6 +45,19 @@ inline std::uint32_t PremultipliedArgb(const Rgba& c) {
   return (a << 24) | (premultiplied(c.r) << 16) | (premultiplied(c.g) << 8) | premultiplied(c.b);
 }
 
+/// The premultiplied ARGB32 word Cairo composites for the colour SetSourceColor(c) sets: Cairo
+/// premultiplies the channels (bytes over 255, in double) and rounds them to 16 bits, and pixman
+/// keeps each one's high byte, so a channel can be one less than PremultipliedArgb's (19,388 of
+/// the 65,536 channel and alpha pairs). A test compares it with Cairo's paint for every pair.
+inline std::uint32_t CairoSolidArgb(const Rgba& c) {
+  const double a = ColorByte(c.a) / 255.0;
+  const auto high_byte = [](double v) {
+    return std::uint32_t(static_cast<std::uint16_t>(v * 65535.0 + 0.5)) >> 8;
+  };
+  const auto channel = [&](float v) { return high_byte(ColorByte(v) / 255.0 * a); };
+  return (high_byte(a) << 24) | (channel(c.r) << 16) | (channel(c.g) << 8) | channel(c.b);
+}
+
 /// PremultipliedArgb, the four ColorBytes in SSE2 (baseline on x86-64): the same float products,
 /// clamped as ColorByte clamps (max with 0 first, which turns NaN into 0), rounded through
 /// double as RoundNearest rounds them. The dot blitter converts a colour per dot.

@@ -85,6 +85,41 @@ void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t 
       d[k] = static_cast<std::uint8_t>(t.share[k] + Div255(d[k] * t.keep));
 }
 
+std::vector<CoverageRun> CoverageRuns(const std::uint8_t* coverage, int stride, int width,
+                                      int height) {
+  constexpr int kGap = 8;
+  std::vector<CoverageRun> runs;
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = coverage + std::size_t(y) * stride;
+    for (int x = 0; x < width;) {
+      if (row[x] == 0) {
+        ++x;
+        continue;
+      }
+      int last = x;
+      for (int k = x + 1; k < width && k - last <= kGap; ++k)
+        if (row[k] != 0) last = k;
+      runs.push_back({y, x, last + 1});
+      x = last + 1;
+    }
+  }
+  return runs;
+}
+
+void BlendCoverageRuns(Image& image, const std::uint8_t* coverage, int stride,
+                       const std::vector<CoverageRun>& runs, int x0, int y0, std::uint32_t argb) {
+  if (argb >> 24 == 0) return;  // "over" with nothing: every pixel as it was
+  const std::uint8_t* end = image.pixels.data() + image.pixels.size();
+  for (const CoverageRun& run : runs) {
+    const long y = long(y0) + run.y;
+    const long a = std::max(long(x0) + run.x0, 0L),
+               b = std::min(long(x0) + run.x1, long(image.width));
+    if (y < 0 || y >= image.height || a >= b) continue;
+    BlendCoverage(image.pixels.data() + std::size_t(y) * image.stride + 4 * std::size_t(a),
+                  coverage + std::size_t(run.y) * stride + (a - x0), int(b - a), argb, end);
+  }
+}
+
 PixelBox StrokeReach(const Polyline& line, int width, int height) {
   const auto [lo, hi] = BoundsOf(line);
   const double pad = 2.0 * line.width + 1;

@@ -38,6 +38,19 @@ void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint3
 /// line raster's fills have their own vector loop, tested against this).
 void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb);
 
+/// A row's columns [x0, x1) of a coverage mask that hold all its coverage above zero, with gaps of
+/// zero coverage shorter than a vector step kept inside (blending zero leaves a pixel as it was).
+struct CoverageRun {
+  int y, x0, x1;
+};
+/// The runs of the width x height bytes at coverage (stride bytes a row), row by row.
+std::vector<CoverageRun> CoverageRuns(const std::uint8_t* coverage, int stride, int width,
+                                      int height);
+/// BlendCoverage of each run of the mask coverage (stride bytes a row) placed with its top left
+/// at pixel (x0, y0) of image, the parts outside the image left out.
+void BlendCoverageRuns(Image& image, const std::uint8_t* coverage, int stride,
+                       const std::vector<CoverageRun>& runs, int x0, int y0, std::uint32_t argb);
+
 class StrokeMasks {
  public:
   /// Lines whose box is larger than this many pixels are not masked (say so by returning false);
