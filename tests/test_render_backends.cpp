@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/blend_avx512.h"
@@ -518,6 +520,41 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
       CHECK(s.ring == fresh.ring);
     }
   CHECK(tiny.bytes() < 200000);
+}
+
+TEST_CASE("caches sharing sprites across threads return MakeDotSprite's sprites", "[render]") {
+  // Three threads asking for the same few hundred sprites in different orders, so that some
+  // find a sprite another built and some wait for one being built; then a budget that runs out
+  const auto run = [](std::size_t budget) {
+    auto shared = std::make_shared<SharedDotSprites>(budget);
+    std::atomic<int> wrong{0}, from_shared{0};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 3; ++t)
+      threads.emplace_back([&, t] {
+        DotSprites own;
+        own.share(shared);
+        std::mt19937 rng(t);
+        for (int i = 0; i < 600; ++i) {
+          const int radius_q = 20 + int(rng() % 12), sx = int(rng() % 16), sy = int(rng() % 4);
+          const int outline_q = i % 5 == 0 ? 0 : 10;
+          const DotSprite& s = own.get(radius_q, outline_q, sx, sy);
+          from_shared += &s == shared->slot(radius_q, outline_q, sx, sy);
+          const DotSprite fresh = MakeDotSprite(radius_q, outline_q, sx, sy);
+          wrong += s.fill != fresh.fill || s.ring != fresh.ring || s.size != fresh.size ||
+                   s.pitch != fresh.pitch || s.reach != fresh.reach;
+        }
+      });
+    for (std::thread& t : threads) t.join();
+    CHECK(wrong == 0);
+    return std::pair(from_shared.load(), shared->bytes());
+  };
+  const auto [all_shared, bytes] = run(std::size_t(64) << 20);
+  CHECK(all_shared == 1800);
+  CHECK(bytes > 0);
+  const auto [some_shared, capped] = run(200000);  // room for a few shapes only
+  CHECK(some_shared > 0);
+  CHECK(some_shared < 1800);
+  CHECK(capped < 400000);
 }
 
 TEST_CASE("points sort back to front as std::sort of (depth, id) sorts them", "[render]") {

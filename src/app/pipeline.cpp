@@ -27,6 +27,7 @@
 #include "app/output.h"
 #include "app/progress.h"
 #include "render/compose.h"
+#include "render/dot_sprites.h"
 #include "render/raster.h"
 #include "render/svg.h"
 
@@ -110,8 +111,10 @@ RenderStats RunRender(const RenderJob& job) {
   int threads = std::max(1, std::min(job.threads, total));
   std::optional<Progress> progress;
 
-  // One renderer per thread: its own surface and converter.
+  // One renderer per thread: its own surface and converter; the dots' sprites shared.
+  const auto sprites = std::make_shared<SharedDotSprites>();
   struct Renderer {
+    explicit Renderer(std::shared_ptr<SharedDotSprites> sprites) : rasterizer(std::move(sprites)) {}
     Rasterizer rasterizer;
     std::unique_ptr<FrameConverter> converter;
   };
@@ -183,7 +186,7 @@ RenderStats RunRender(const RenderJob& job) {
     auto worker = [&] {
       try {
         YieldToEncoder();
-        Renderer renderer;
+        Renderer renderer(sprites);
         // The surface first: its pages are touched while the video module may still be loading,
         // which would hold the frame's first thread_local (see PreloadEncodeModule)
         if (job.format || !job.png_dir.empty()) renderer.rasterizer.prepare(job.width, job.height);
@@ -263,7 +266,7 @@ RenderStats RunRender(const RenderJob& job) {
         }
         if (draw == Draw::Taken) wanted_from.store(next_write + 1, std::memory_order_relaxed);
         if (draw != Draw::No) {
-          if (!own) own.emplace();
+          if (!own) own.emplace(sprites);
           frame = std::move(*render(*own, next_write, /*claimer=*/draw == Draw::Claimed));
         }
         if (encoder) ahead.keep();

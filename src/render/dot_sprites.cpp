@@ -156,8 +156,50 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy, bool portab
   return sprite;
 }
 
+const DotSprite* SharedDotSprites::get(int radius_q, int outline_q, int sx, int sy) {
+  assert(radius_q > 0 && outline_q >= 0);
+  const Shape* found = find(radius_q, outline_q);
+  if (!found) {
+    if (radius_q >= kRadii || bytes() > budget_) return nullptr;
+    std::lock_guard lock(adding_);
+    found = find(radius_q, outline_q);  // another thread's, added meanwhile
+    if (!found) {
+      int k = 0;
+      while (k < kRims && shapes_[radius_q * kRims + k].load(std::memory_order_relaxed)) ++k;
+      if (k == kRims) return nullptr;
+      auto shape = std::make_unique<Shape>();
+      shape->outline_q = outline_q;
+      found = shape.get();
+      owned_.push_back(std::move(shape));
+      bytes_.fetch_add(sizeof(Shape), std::memory_order_relaxed);
+      shapes_[radius_q * kRims + k].store(owned_.back().get(), std::memory_order_release);
+    }
+  }
+  Slot& slot = const_cast<Shape*>(found)->slots[sy * kDotSubpixels + sx];
+  std::uint8_t state = slot.state.load(std::memory_order_acquire);
+  if (state == kEmpty && bytes() <= budget_ &&
+      slot.state.compare_exchange_strong(state, kBuilding, std::memory_order_acquire)) {
+    slot.sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
+    bytes_.fetch_add(slot.sprite.fill.size() + slot.sprite.ring.size() +
+                         slot.sprite.spans.size() * sizeof(SpriteSpan),
+                     std::memory_order_relaxed);
+    slot.state.store(kBuilt, std::memory_order_release);
+    return &slot.sprite;
+  }
+  // Another thread builds it: a few microseconds
+  while (state == kBuilding) {
+#if defined(__x86_64__)
+    _mm_pause();
+#endif
+    state = slot.state.load(std::memory_order_acquire);
+  }
+  return state == kBuilt ? &slot.sprite : nullptr;
+}
+
 const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
   assert(radius_q > 0 && outline_q >= 0);
+  if (shared_)
+    if (const DotSprite* s = shared_->get(radius_q, outline_q, sx, sy)) return *s;
   if (bytes_ > budget_) {
     by_radius_.clear();
     bytes_ = 0;

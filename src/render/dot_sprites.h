@@ -1,9 +1,12 @@
 #pragma once
 // Anti-aliased coverage sprites of dots, computed once per (radius, rim, subpixel offset) and
 // cached, so that drawing a dot is one 8-bit blend per pixel instead of a Cairo path fill.
+#include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace warpreel {
@@ -45,6 +48,57 @@ struct DotSprite {
 /// as without.
 DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy, bool portable = false);
 
+/// Sprites built once for all the rasterizers of a render, which draw on threads of their own:
+/// a sprite one of them built, the others find (dots sized by weight have thousands of shapes
+/// and offsets, and each thread built every one of them). It only grows, so its sprites stay
+/// valid while it lives; past its budget the caches sharing it build in their own.
+class SharedDotSprites {
+ public:
+  explicit SharedDotSprites(std::size_t budget_bytes = std::size_t(64) << 20)
+      : budget_(budget_bytes) {}
+  SharedDotSprites(const SharedDotSprites&) = delete;
+  SharedDotSprites& operator=(const SharedDotSprites&) = delete;
+  /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built by this thread on first
+  /// use (or waited for while another thread builds it); null past the budget, or for a radius
+  /// or rim beyond the blitter's.
+  const DotSprite* get(int radius_q, int outline_q, int sx, int sy);
+  /// Where get() finds the sprite if its shape is here, built or not (to fetch its header).
+  const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
+    const Shape* shape = find(radius_q, outline_q);
+    return shape ? &shape->slots[sy * kDotSubpixels + sx].sprite : nullptr;
+  }
+  /// Bytes held by shapes and built sprites.
+  std::size_t bytes() const { return bytes_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Slot {
+    std::atomic<std::uint8_t> state{0};  ///< kEmpty, kBuilding, kBuilt
+    DotSprite sprite;                    ///< read once state is kBuilt (acquire)
+  };
+  static constexpr std::uint8_t kEmpty = 0, kBuilding = 1, kBuilt = 2;
+  struct Shape {
+    int outline_q = 0;
+    std::array<Slot, kDotSubpixels * kDotSubpixels> slots;
+  };
+  /// Radii up to kMaxDotRadius, and this many rim widths for each (a scene has one or two)
+  static constexpr int kRadii = static_cast<int>(kMaxDotRadius) * kDotSubpixels + 1;
+  static constexpr int kRims = 4;
+  const Shape* find(int radius_q, int outline_q) const {
+    if (radius_q < 0 || radius_q >= kRadii) return nullptr;
+    for (int k = 0; k < kRims; ++k) {
+      const Shape* shape = shapes_[radius_q * kRims + k].load(std::memory_order_acquire);
+      if (!shape) return nullptr;
+      if (shape->outline_q == outline_q) return shape;
+    }
+    return nullptr;
+  }
+  std::unique_ptr<std::atomic<Shape*>[]> shapes_ { new std::atomic<Shape*>[ kRadii * kRims ]() };
+  std::mutex adding_;  ///< held while a shape is added
+  std::vector<std::unique_ptr<Shape>> owned_;
+  std::atomic<std::size_t> bytes_{0};
+  std::size_t budget_;
+};
+
 /// A cache of sprites, filled lazily: a frame only builds the shapes and offsets it uses.
 class DotSprites {
  public:
@@ -61,9 +115,13 @@ class DotSprites {
   /// and fetches their headers. (The caller prefetches: GCC takes a function that only
   /// prefetches for one without effects and drops its calls.)
   const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
+    if (shared_)
+      if (const DotSprite* s = shared_->slot(radius_q, outline_q, sx, sy)) return s;
     const Shape* shape = find(radius_q, outline_q);
     return shape ? &shape->offsets[sy * kDotSubpixels + sx] : nullptr;
   }
+  /// Takes sprites from shared first, and builds new ones there while it has room.
+  void share(std::shared_ptr<SharedDotSprites> shared) { shared_ = std::move(shared); }
   /// Counts the times the cache started over.
   std::uint64_t generation() const { return generation_; }
   /// Bytes held by built sprites.
@@ -90,6 +148,7 @@ class DotSprites {
   /// sized by weight have nearly all their own radius, and a hash lookup per dot cost more
   /// than this array's.
   std::vector<std::vector<Outlined>> by_radius_;
+  std::shared_ptr<SharedDotSprites> shared_;
   std::size_t budget_;
   std::size_t bytes_ = 0;
   std::uint64_t generation_ = 0;

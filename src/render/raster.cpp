@@ -187,7 +187,10 @@ struct Rasterizer::Impl {
   }
 };
 
-Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
+Rasterizer::Rasterizer(std::shared_ptr<SharedDotSprites> sprites)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->sprites.share(std::move(sprites));
+}
 Rasterizer::~Rasterizer() = default;
 
 void Rasterizer::prepare(int width, int height) {

@@ -44,9 +44,12 @@ inline void FetchRows(const Image& image, int x0, int x1, int y0, int y1, bool w
 }
 
 /// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.
+class SharedDotSprites;
+
 class Rasterizer {
  public:
-  Rasterizer();
+  /// sprites: dot sprites shared with the other rasterizers of a render (on other threads).
+  explicit Rasterizer(std::shared_ptr<SharedDotSprites> sprites = nullptr);
   ~Rasterizer();
   Rasterizer(const Rasterizer&) = delete;
   Rasterizer& operator=(const Rasterizer&) = delete;
