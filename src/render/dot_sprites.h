@@ -115,10 +115,10 @@ class DotSprites {
   /// and fetches their headers. (The caller prefetches: GCC takes a function that only
   /// prefetches for one without effects and drops its calls.)
   const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
-    if (shared_)
-      if (const DotSprite* s = shared_->slot(radius_q, outline_q, sx, sy)) return s;
-    const Shape* shape = find(radius_q, outline_q);
-    return shape ? &shape->offsets[sy * kDotSubpixels + sx] : nullptr;
+    const int at = sy * kDotSubpixels + sx;
+    if (const Shape* shape = find(radius_q, outline_q))
+      return shape->shared[at] ? shape->shared[at] : &shape->offsets[at];
+    return shared_ ? shared_->slot(radius_q, outline_q, sx, sy) : nullptr;
   }
   /// Takes sprites from shared first, and builds new ones there while it has room.
   void share(std::shared_ptr<SharedDotSprites> shared) { shared_ = std::move(shared); }
@@ -131,6 +131,9 @@ class DotSprites {
   /// All subpixel offsets of one (radius, rim) shape; size == 0 marks an offset not built yet.
   struct Shape {
     std::vector<DotSprite> offsets = std::vector<DotSprite>(kDotSubpixels * kDotSubpixels);
+    /// The shared cache's sprite of each offset, once found there (a lookup here is cheaper)
+    std::vector<const DotSprite*> shared =
+        std::vector<const DotSprite*>(kDotSubpixels * kDotSubpixels, nullptr);
   };
   /// The shapes of one radius, one per rim width (a scene has one or two: plain and
   /// emphasised dots).
