@@ -933,6 +933,13 @@ TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[
     edge.points = {{250, 199.5f}, {299.5f, 199.5f}, {299.5f, 150}};
     a.draw(edge, fast);
     b.draw(edge, portable, true);
+    // and in pieces of 1-7 px (each covered over its box, two rows a step)
+    Polyline steps = edge;
+    steps.points.clear();
+    for (int k = 0; k < 40; ++k)
+      steps.points.push_back({299.5f - 1.3f * k * (1 + k % 5), 196 + 4 * std::sin(0.7f * k)});
+    a.draw(steps, fast);
+    b.draw(steps, portable, true);
   }
   CHECK(fast.pixel(299, 199) != background.pixel(299, 199));
   CHECK(fast.pixels != background.pixels);

@@ -55,54 +55,100 @@ void CoverRow(const RowOfPiece& r, std::uint8_t* row, int col0, int col1) {
 }
 
 #if defined(__x86_64__)
-// GCC 12's float intrinsics start from _mm512_undefined_ps(), which -Wmaybe-uninitialized takes
-// for a read of an uninitialised value (GCC bug 105593)
+// GCC 12's float intrinsics start from _mm512_undefined_ps(), which -Wmaybe-uninitialized and
+// -Wuninitialized take for a read of an uninitialised value (GCC bug 105593)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-/// CoverRow on 16 pixels at a time: the same float operations in the same order (no fused
-/// multiply-adds: the file is compiled with -ffp-contract=off), so the same bytes. The
-/// coverage is read with a plain load wherever 16 bytes lie before end (a masked load waits
-/// on the previous piece's masked stores to the same bytes: 2-3% of ggx's draw); only the
-/// row's columns are written.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+/// A piece's terms (RowOfPiece but the row's) in every lane.
+struct PieceLanes {
+  __m512 ax, tx, nx, length, hw, minus_hw, round_start, round_end, start_off, end_off;
+};
+WARPREEL_AVX512 inline PieceLanes LanesOf(const RowOfPiece& r) {
+  return {_mm512_set1_ps(r.ax),          _mm512_set1_ps(r.tx),        _mm512_set1_ps(r.nx),
+          _mm512_set1_ps(r.length),      _mm512_set1_ps(r.hw),        _mm512_set1_ps(-r.hw),
+          _mm512_set1_ps(r.round_start), _mm512_set1_ps(r.round_end), _mm512_set1_ps(r.start_off),
+          _mm512_set1_ps(r.end_off)};
+}
+
+/// CoverageByte(CoverageAt(...)) in each lane, for the pixel centres' x less the piece's start
+/// vx and the rows' terms s_row and d_row: CoverageAt's float operations in its order (no fused
+/// multiply-adds: the file is compiled with -ffp-contract=off), so the same bytes.
+/// std::min(a, b) is b < a ? b : a and std::max(a, b) is a < b ? b : a; min_ps(a, b) and
+/// max_ps(a, b) return b unless a is strictly less (greater), which differs only in the sign of
+/// a zero, and no zero's sign reaches a byte here.
+WARPREEL_AVX512 inline __m128i CoverageLanes(const PieceLanes& p, __m512 vx, __m512 s_row,
+                                             __m512 d_row) {
+  const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1);
+  const __m512 s = _mm512_add_ps(_mm512_mul_ps(vx, p.tx), s_row);
+  const __m512 across = _mm512_add_ps(_mm512_mul_ps(vx, p.nx), d_row);
+  const __m512 past =
+      _mm512_add_ps(_mm512_mul_ps(_mm512_min_ps(s, zero), p.round_start),
+                    _mm512_mul_ps(_mm512_max_ps(_mm512_sub_ps(s, p.length), zero), p.round_end));
+  const __m512 d =
+      _mm512_sqrt_ps(_mm512_add_ps(_mm512_mul_ps(across, across), _mm512_mul_ps(past, past)));
+  const __m512 along = _mm512_max_ps(
+      zero,
+      _mm512_min_ps(one, _mm512_min_ps(_mm512_add_ps(s, p.start_off),
+                                       _mm512_add_ps(_mm512_sub_ps(p.length, s), p.end_off))));
+  const __m512 overlap =
+      _mm512_max_ps(zero, _mm512_sub_ps(_mm512_min_ps(_mm512_add_ps(d, half), p.hw),
+                                        _mm512_max_ps(_mm512_sub_ps(d, half), p.minus_hw)));
+  const __m512 coverage = _mm512_mul_ps(overlap, along);
+  return _mm512_cvtepi32_epi8(
+      _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(coverage, _mm512_set1_ps(255.0f)), half)));
+}
+
+/// CoverRow on 16 pixels at a time. The coverage is read with a plain load wherever 16 bytes
+/// lie before end (a masked load waits on the previous piece's masked stores to the same bytes:
+/// 2-3% of ggx's draw); only the row's columns are written.
 WARPREEL_AVX512 void CoverRowAvx512(const RowOfPiece& r, std::uint8_t* row, int col0, int col1,
                                     const std::uint8_t* end) {
-  const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1);
-  const __m512 ax = _mm512_set1_ps(r.ax), tx = _mm512_set1_ps(r.tx), nx = _mm512_set1_ps(r.nx);
+  const PieceLanes p = LanesOf(r);
   const __m512 s_row = _mm512_set1_ps(r.s_row), d_row = _mm512_set1_ps(r.d_row);
-  const __m512 length = _mm512_set1_ps(r.length), hw = _mm512_set1_ps(r.hw),
-               minus_hw = _mm512_set1_ps(-r.hw);
-  const __m512 round_start = _mm512_set1_ps(r.round_start), round_end = _mm512_set1_ps(r.round_end);
-  const __m512 start_off = _mm512_set1_ps(r.start_off), end_off = _mm512_set1_ps(r.end_off);
   const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  // std::min(a, b) is b < a ? b : a and std::max(a, b) is a < b ? b : a; min_ps(a, b) and
-  // max_ps(a, b) return b unless a is strictly less (greater), which differs only in the sign
-  // of a zero, and no zero's sign reaches a byte here
   for (int x = col0; x <= col1; x += 16) {
     const int count = std::min(16, col1 + 1 - x);
     const __mmask16 live = static_cast<__mmask16>((1u << count) - 1);
     const __m512 xf = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(x), lanes));
-    const __m512 vx = _mm512_sub_ps(_mm512_add_ps(xf, half), ax);
-    const __m512 s = _mm512_add_ps(_mm512_mul_ps(vx, tx), s_row);
-    const __m512 across = _mm512_add_ps(_mm512_mul_ps(vx, nx), d_row);
-    const __m512 past =
-        _mm512_add_ps(_mm512_mul_ps(_mm512_min_ps(s, zero), round_start),
-                      _mm512_mul_ps(_mm512_max_ps(_mm512_sub_ps(s, length), zero), round_end));
-    const __m512 d =
-        _mm512_sqrt_ps(_mm512_add_ps(_mm512_mul_ps(across, across), _mm512_mul_ps(past, past)));
-    const __m512 along = _mm512_max_ps(
-        zero, _mm512_min_ps(one, _mm512_min_ps(_mm512_add_ps(s, start_off),
-                                               _mm512_add_ps(_mm512_sub_ps(length, s), end_off))));
-    const __m512 overlap =
-        _mm512_max_ps(zero, _mm512_sub_ps(_mm512_min_ps(_mm512_add_ps(d, half), hw),
-                                          _mm512_max_ps(_mm512_sub_ps(d, half), minus_hw)));
-    const __m512 coverage = _mm512_mul_ps(overlap, along);
-    const __m512i c =
-        _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(coverage, _mm512_set1_ps(255.0f)), half));
-    const __m128i bytes = _mm512_cvtepi32_epi8(c);
+    const __m512 vx = _mm512_sub_ps(_mm512_add_ps(xf, _mm512_set1_ps(0.5f)), p.ax);
+    const __m128i bytes = CoverageLanes(p, vx, s_row, d_row);
     const __m128i old = end - (row + x) >= 16
                             ? _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x))
                             : _mm_maskz_loadu_epi8(live, row + x);
     _mm_mask_storeu_epi8(row + x, live, _mm_max_epu8(old, bytes));
+  }
+}
+
+/// A short piece's coverage over its box of rows [row0, row1] and columns [col0, col1]
+/// (col1 - col0 < 8), two rows a step, eight columns each: the row's terms (yc, vy, s_row,
+/// d_row) worked out in each lane as cover() works them out, so the same bytes as CoverRowAvx512
+/// row by row. A short piece's box is a few pixels wide, and a row a step left most of the 16
+/// lanes idle (triangle's outlines are 97-point polylines: 4,000 pieces of ~3 px a frame).
+WARPREEL_AVX512 void CoverBoxAvx512(const RowOfPiece& r, float ay, float ty, float ny,
+                                    std::uint8_t* mask, int width, int row0, int row1, int col0,
+                                    int col1, const std::uint8_t* end) {
+  const PieceLanes p = LanesOf(r);
+  const __m512 half = _mm512_set1_ps(0.5f);
+  const __m512 vay = _mm512_set1_ps(ay), vty = _mm512_set1_ps(ty), vny = _mm512_set1_ps(ny);
+  // Lanes 0-7: the first row's columns, 8-15: the next row's
+  const __m512i columns = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+  const __m512i second = _mm512_setr_epi32(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1);
+  const __m512 xf = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(col0), columns));
+  const __m512 vx = _mm512_sub_ps(_mm512_add_ps(xf, half), p.ax);
+  const __mmask16 in_row = static_cast<__mmask16>((1u << (col1 + 1 - col0)) - 1);
+  for (int y = row0; y <= row1; y += 2) {
+    const __m512 yc =
+        _mm512_add_ps(_mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_set1_epi32(y), second)), half);
+    const __m512 vy = _mm512_sub_ps(yc, vay);
+    const __m128i bytes = CoverageLanes(p, vx, _mm512_mul_ps(vy, vty), _mm512_mul_ps(vy, vny));
+    for (int k = 0; k < 2 && y + k <= row1; ++k) {
+      std::uint8_t* at = mask + std::size_t(y + k) * width + col0;
+      const __m128i mine = k ? _mm_srli_si128(bytes, 8) : bytes;
+      const __m128i old = end - at >= 8 ? _mm_loadl_epi64(reinterpret_cast<const __m128i*>(at))
+                                        : _mm_maskz_loadu_epi8(in_row, at);
+      _mm_mask_storeu_epi8(at, in_row, _mm_max_epu8(old, mine));
+    }
   }
 }
 #pragma GCC diagnostic pop
@@ -364,6 +410,16 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image&
       std::max(0, static_cast<int>(std::floor(std::min(piece.a.x, piece.b.x) - reach)));
   const int box1 =
       std::min(width - 1, static_cast<int>(std::ceil(std::max(piece.a.x, piece.b.x) + reach)));
+#if defined(__x86_64__)
+  if (short_piece && box1 - box0 < 8 && box0 <= box1 && row0 <= row1 && !portable &&
+      cpu::HasAvx512()) {
+    const RowOfPiece r{a.x, t.x, n.x, 0, 0, length, round_start, round_end, start_off, end_off, hw};
+    CoverBoxAvx512(r, a.y, t.y, n.y, mask_.data(), width, row0, row1, box0, box1,
+                   mask_.data() + mask_.size());
+    for (int y = row0; y <= row1; ++y) touch(y, box0, box1);
+    return;
+  }
+#endif
   constexpr int kAheadRows = 8;
   for (int y = row0; y <= row1; ++y) {
     const float yc = y + 0.5f;
