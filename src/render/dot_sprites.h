@@ -115,10 +115,11 @@ class DotSprites {
   /// and fetches their headers. (The caller prefetches: GCC takes a function that only
   /// prefetches for one without effects and drops its calls.)
   const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
-    const int at = sy * kDotSubpixels + sx;
-    if (const Shape* shape = find(radius_q, outline_q))
-      return shape->shared[at] ? shape->shared[at] : &shape->offsets[at];
-    return shared_ ? shared_->slot(radius_q, outline_q, sx, sy) : nullptr;
+    // (no load of the local table's pointer: a wait on memory, a dot ahead of its blend)
+    if (shared_)
+      if (const DotSprite* s = shared_->slot(radius_q, outline_q, sx, sy)) return s;
+    const Shape* shape = find(radius_q, outline_q);
+    return shape ? &shape->offsets[sy * kDotSubpixels + sx] : nullptr;
   }
   /// Takes sprites from shared first, and builds new ones there while it has room.
   void share(std::shared_ptr<SharedDotSprites> shared) { shared_ = std::move(shared); }
