@@ -92,7 +92,9 @@ class SharedDotSprites {
     }
     return nullptr;
   }
-  std::unique_ptr<std::atomic<Shape*>[]> shapes_ { new std::atomic<Shape*>[ kRadii * kRims ]() };
+  /// kRims slots a radius, filled in order; null past the last shape
+  std::unique_ptr<std::atomic<Shape*>[]> shapes_ =
+      std::make_unique<std::atomic<Shape*>[]>(kRadii * kRims);
   std::mutex adding_;  ///< held while a shape is added
   std::vector<std::unique_ptr<Shape>> owned_;
   std::atomic<std::size_t> bytes_{0};
