@@ -43,9 +43,9 @@ inline void FetchRows(const Image& image, int x0, int x1, int y0, int y1, bool w
   }
 }
 
-/// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.
 class SharedDotSprites;
 
+/// Draws DrawLists; keeps its Cairo surface and dot sprites between frames. One per thread.
 class Rasterizer {
  public:
   /// sprites: dot sprites shared with the other rasterizers of a render (on other threads).
