@@ -74,8 +74,9 @@ const FormulaMasks::Mask& FormulaMasks::mask(const std::shared_ptr<const Typeset
       }
       cairo_destroy(c);
       cairo_surface_flush(m.surface.get());
-      m.runs = CoverageRuns(cairo_image_surface_get_data(m.surface.get()),
-                            cairo_image_surface_get_stride(m.surface.get()), width, height);
+      m.runs =
+          CoverageRuns(cairo_image_surface_get_data(m.surface.get()),
+                       cairo_image_surface_get_stride(m.surface.get()), width, height, kRunGap);
     }
   }
   return masks_.emplace(key, std::move(m)).first->second;

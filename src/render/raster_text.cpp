@@ -301,7 +301,7 @@ bool TextPainter::make_layers(GlyphRun& run, const std::string& utf8, double x) 
     std::vector<GlyphRun::Layer> out;
     for (std::vector<std::uint8_t>& m : masks) {
       GlyphRun::Layer layer;
-      layer.runs = CoverageRuns(m.data(), w, w, h);
+      layer.runs = CoverageRuns(m.data(), w, w, h, kRunGap);
       layer.coverage = std::move(m);
       out.push_back(std::move(layer));
     }

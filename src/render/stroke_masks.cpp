@@ -86,8 +86,7 @@ void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t 
 }
 
 std::vector<CoverageRun> CoverageRuns(const std::uint8_t* coverage, int stride, int width,
-                                      int height) {
-  constexpr int kGap = 8;
+                                      int height, int max_gap) {
   std::vector<CoverageRun> runs;
   for (int y = 0; y < height; ++y) {
     const std::uint8_t* row = coverage + std::size_t(y) * stride;
@@ -97,7 +96,7 @@ std::vector<CoverageRun> CoverageRuns(const std::uint8_t* coverage, int stride, 
         continue;
       }
       int last = x;
-      for (int k = x + 1; k < width && k - last <= kGap; ++k)
+      for (int k = x + 1; k < width && k - last <= max_gap + 1; ++k)
         if (row[k] != 0) last = k;
       runs.push_back({y, x, last + 1});
       x = last + 1;
@@ -150,7 +149,7 @@ std::vector<PixelBox> StrokeMasks::Touched(const Mask& m) {
     band.clear();
   };
   int current = -1;
-  for (const Mask::Run& run : m.runs) {  // in row order
+  for (const CoverageRun& run : m.runs) {  // in row order
     const int y = m.y0 + run.y, b = y / kBand;
     if (b != current) flush(), current = b;
     band.push_back({m.x0 + run.x0, b * kBand, m.x0 + run.x1, y + 1});
@@ -188,18 +187,7 @@ const StrokeMasks::Mask* StrokeMasks::find_or_build(const Polyline& line, const 
   cairo_destroy(cr);
   cairo_surface_destroy(surface);
   if (!ok) return nullptr;
-  for (int y = 0; y < m.height; ++y) {
-    const std::uint8_t* row = m.coverage.data() + std::size_t(y) * m.stride;
-    for (int x = 0; x < m.width;) {
-      if (row[x] == 0) {
-        ++x;
-        continue;
-      }
-      const int x0 = x;
-      while (x < m.width && row[x] != 0) ++x;
-      m.runs.push_back({y, x0, x});
-    }
-  }
+  m.runs = CoverageRuns(m.coverage.data(), m.stride, m.width, m.height, /*max_gap=*/0);
   m.touched = Touched(m);
   masks_.push_back(std::move(m));
   return &masks_.back();
@@ -219,21 +207,21 @@ bool StrokeMasks::draw(const Polyline& line, Image& image, bool portable) {
   // each, on rows far apart in memory): those of the run kAhead runs on are fetched while this
   // one is blended
   constexpr std::size_t kAhead = 8;
-  const auto pixels = [&](const Mask::Run& run) {
+  const auto pixels = [&](const CoverageRun& run) {
     return image.pixels.data() + std::size_t(m->y0 + run.y) * image.stride + 4 * (m->x0 + run.x0);
   };
-  const auto coverage = [&](const Mask::Run& run) {
+  const auto coverage = [&](const CoverageRun& run) {
     return m->coverage.data() + std::size_t(run.y) * m->stride + run.x0;
   };
   const std::size_t runs = m->runs.size();
   for (std::size_t k = 0; k < runs; ++k) {
     if (k + kAhead < runs) {
-      const Mask::Run& ahead = m->runs[k + kAhead];
+      const CoverageRun& ahead = m->runs[k + kAhead];
       const int y = m->y0 + ahead.y;
       FetchRows(image, m->x0 + ahead.x0, m->x0 + ahead.x1, y, y + 1);
       __builtin_prefetch(coverage(ahead));
     }
-    const Mask::Run& run = m->runs[k];
+    const CoverageRun& run = m->runs[k];
     BlendCoverage(pixels(run), coverage(run), run.x1 - run.x0, argb,
                   image.pixels.data() + image.pixels.size(), portable);
   }

@@ -38,14 +38,17 @@ void BlendCoverage(std::uint8_t* d, const std::uint8_t* cover, int n, std::uint3
 /// line raster's fills have their own vector loop, tested against this).
 void BlendConstant(std::uint8_t* d, int n, std::uint8_t coverage, std::uint32_t argb);
 
-/// A row's columns [x0, x1) of a coverage mask that hold all its coverage above zero, with gaps of
-/// zero coverage shorter than a vector step kept inside (blending zero leaves a pixel as it was).
+/// A row's columns [x0, x1) of a coverage mask whose ends have coverage above zero.
 struct CoverageRun {
   int y, x0, x1;
 };
-/// The runs of the width x height bytes at coverage (stride bytes a row), row by row.
+/// The runs of the width x height bytes at coverage (stride bytes a row), row by row, holding all
+/// its coverage above zero: a run goes on across at most max_gap zeros (blending zero leaves a
+/// pixel as it was, and a run costs a call: a glyph's strokes are a few pixels apart).
 std::vector<CoverageRun> CoverageRuns(const std::uint8_t* coverage, int stride, int width,
-                                      int height);
+                                      int height, int max_gap);
+/// The max_gap of glyphs' and formulas' masks: gaps shorter than the blend's eight-pixel step.
+inline constexpr int kRunGap = 7;
 /// BlendCoverage of each run of the mask coverage (stride bytes a row) placed with its top left
 /// at pixel (x0, y0) of image, the parts outside the image left out.
 void BlendCoverageRuns(Image& image, const std::uint8_t* coverage, int stride,
@@ -70,10 +73,9 @@ class StrokeMasks {
     Polyline shape;  ///< the line whose coverage it holds (its colour plays no part)
     int x0 = 0, y0 = 0, width = 0, height = 0, stride = 0;
     std::vector<std::uint8_t> coverage;
-    struct Run {
-      int y, x0, x1;  ///< a row's columns [x0, x1) of coverage above zero
-    };
-    std::vector<Run> runs;  ///< an outline's box is mostly empty: only these are blended
+    /// Of coverage above zero, no zero inside: an outline's box is mostly empty, and only
+    /// these are blended (and their tiles touched)
+    std::vector<CoverageRun> runs;
     /// In frame pixels, per row of damage tiles, the spans of runs: all that drawing it touches
     /// (a circle's corners and middle are not cleared and converted again after it)
     std::vector<PixelBox> touched;
