@@ -198,6 +198,13 @@ const DotSprite* SharedDotSprites::get(int radius_q, int outline_q, int sx, int 
 
 const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
   assert(radius_q > 0 && outline_q >= 0);
+  if (shared_) {
+    // Built by any rasterizer of the render: found with no lock and no table of this cache's
+    // own (whose lookup was three dependent loads more a dot: importance_sampling's dots,
+    // nearly all of their own radius, 0.93-0.96 of its draw and conversion)
+    if (const DotSprite* s = shared_->built(radius_q, outline_q, sx, sy)) return *s;
+    if (const DotSprite* s = shared_->get(radius_q, outline_q, sx, sy)) return *s;
+  }
   if (bytes_ > budget_) {
     by_radius_.clear();
     bytes_ = 0;
@@ -209,16 +216,9 @@ const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
     shape = by_radius_[radius_q]
                 .emplace_back(Outlined{outline_q, std::make_unique<Shape>()})
                 .shape.get();
-    bytes_ += shape->offsets.size() * (sizeof(DotSprite) + sizeof(const DotSprite*));
+    bytes_ += shape->offsets.size() * sizeof(DotSprite);
   }
-  const int at = sy * kDotSubpixels + sx;
-  if (const DotSprite* s = shape->shared[at]) return *s;
-  if (shared_)
-    if (const DotSprite* s = shared_->get(radius_q, outline_q, sx, sy)) {
-      shape->shared[at] = s;
-      return *s;
-    }
-  DotSprite& sprite = shape->offsets[at];
+  DotSprite& sprite = shape->offsets[sy * kDotSubpixels + sx];
   if (sprite.size == 0) {
     sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
     bytes_ += sprite.fill.size() + sprite.ring.size() + sprite.spans.size() * sizeof(SpriteSpan);

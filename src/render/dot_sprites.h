@@ -67,6 +67,13 @@ class SharedDotSprites {
     const Shape* shape = find(radius_q, outline_q);
     return shape ? &shape->slots[sy * kDotSubpixels + sx].sprite : nullptr;
   }
+  /// The sprite get() returns if it is built already, else null: no lock, no build.
+  const DotSprite* built(int radius_q, int outline_q, int sx, int sy) const {
+    const Shape* shape = find(radius_q, outline_q);
+    if (!shape) return nullptr;
+    const Slot& slot = shape->slots[sy * kDotSubpixels + sx];
+    return slot.state.load(std::memory_order_acquire) == kBuilt ? &slot.sprite : nullptr;
+  }
   /// Bytes held by shapes and built sprites.
   std::size_t bytes() const { return bytes_.load(std::memory_order_relaxed); }
 
@@ -134,9 +141,6 @@ class DotSprites {
   /// All subpixel offsets of one (radius, rim) shape; size == 0 marks an offset not built yet.
   struct Shape {
     std::vector<DotSprite> offsets = std::vector<DotSprite>(kDotSubpixels * kDotSubpixels);
-    /// The shared cache's sprite of each offset, once found there (a lookup here is cheaper)
-    std::vector<const DotSprite*> shared =
-        std::vector<const DotSprite*>(kDotSubpixels * kDotSubpixels, nullptr);
   };
   /// The shapes of one radius, one per rim width (a scene has one or two: plain and
   /// emphasised dots).
