@@ -34,9 +34,13 @@
 namespace warpreel {
 namespace {
 
-// Frames that may be finished ahead of the one the encoder waits for, per worker (a 1080p frame
-// in the window is 3 MB of YUV).
+// Drawn frames that may be finished ahead of the one the encoder waits for, per worker (a 1080p
+// frame in the window is 3 MB of YUV). Repeats of a held frame cost nothing to keep and do not
+// count, so the workers draw a hold's next move while x264 encodes the hold, which it does on
+// less than two cores (triangle_formulas, 0-239 at ultrafast: 1.15 -> 1.11 of the floor's wall
+// time; the window in all frames, 3 interleaved rounds); up to this many windows of frames ahead.
 constexpr int kWindowPerThread = 3;
+constexpr int kMaxAheadPerWindow = 64;
 
 /// A frame ready for the encoder: converted, or the previous frame again.
 struct Finished {
@@ -134,6 +138,12 @@ RenderStats RunRender(const RenderJob& job) {
     }
   }
   const auto repeats_previous = [&](int f) { return f < job.last && repeats[f - job.first]; };
+  // drawn_before[i]: how many of the first i frames are drawn (not repeats)
+  std::vector<int> drawn_before(static_cast<std::size_t>(total) + 1, 0);
+  for (int i = 0; i < total; ++i) drawn_before[i + 1] = drawn_before[i] + (repeats[i] ? 0 : 1);
+  const auto drawn_between = [&](int a, int b) {  // in frames [a, b)
+    return drawn_before[b - job.first] - drawn_before[a - job.first];
+  };
 
   for (int pass = 0; pass < passes; ++pass) {
     std::mutex mutex;
@@ -194,7 +204,11 @@ RenderStats RunRender(const RenderJob& job) {
           int f;
           {
             std::unique_lock lock(mutex);
-            room.wait(lock, [&] { return stop || next_claim < next_write + window - held; });
+            room.wait(lock, [&] {
+              return stop || next_claim >= job.last ||
+                     (next_claim < next_write + kMaxAheadPerWindow * window &&
+                      drawn_between(next_write, next_claim + 1) <= window - held);
+            });
             if (stop || next_claim >= job.last) return;
             f = next_claim++;
           }
