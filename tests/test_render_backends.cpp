@@ -516,8 +516,7 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
     for (int sx : {0, 7, 15}) {
       const DotSprite& s = tiny.get(radius_q, 12, sx, 15 - sx);
       const DotSprite fresh = MakeDotSprite(radius_q, 12, sx, 15 - sx);
-      CHECK(s.fill == fresh.fill);
-      CHECK(s.ring == fresh.ring);
+      CHECK(s.bytes == fresh.bytes);
     }
   CHECK(tiny.bytes() < 200000);
 }
@@ -540,7 +539,7 @@ TEST_CASE("caches sharing sprites across threads return MakeDotSprite's sprites"
           const DotSprite& s = own.get(radius_q, outline_q, sx, sy);
           from_shared += &s == shared->slot(radius_q, outline_q, sx, sy);
           const DotSprite fresh = MakeDotSprite(radius_q, outline_q, sx, sy);
-          wrong += s.fill != fresh.fill || s.ring != fresh.ring || s.size != fresh.size ||
+          wrong += s.bytes != fresh.bytes || s.has_ring != fresh.has_ring || s.size != fresh.size ||
                    s.pitch != fresh.pitch || s.reach != fresh.reach;
         }
       });
@@ -605,8 +604,7 @@ TEST_CASE("dot sprites built eight columns at a time are the portable loop's to 
         const DotSprite fast = MakeDotSprite(radius_q, outline_q, sx, sy);
         const DotSprite portable = MakeDotSprite(radius_q, outline_q, sx, sy, /*portable=*/true);
         REQUIRE(fast.size == portable.size);
-        CHECK(fast.fill == portable.fill);
-        CHECK(fast.ring == portable.ring);
+        CHECK(fast.bytes == portable.bytes);
         ++compared;
       }
   CHECK(compared > 250);

@@ -57,7 +57,7 @@ template <class Full>
                                                 const ChunkColor& fill, const ChunkColor& rim,
                                                 Image& image, Full full) {
   const int row_begin = std::max(0, -y0), row_end = std::min(s.size, image.height - y0);
-  const bool has_ring = !s.ring.empty();
+  const bool has_ring = s.has_ring;
   if (x0 >= 0 && x0 + s.pitch <= image.width && row_begin == 0 && row_end == s.size) {
     // Inside the image: every chunk of every row, whether covered or not (a chunk of coverage
     // 0 keeps its pixels exactly), so that the loops' trip counts are the sprite's alone and
@@ -72,7 +72,7 @@ template <class Full>
   for (int sy = row_begin; sy < row_end; ++sy) {
     std::uint8_t* row = image.pixels.data() + std::size_t(y0 + sy) * image.stride;
     const std::size_t sprite_row = std::size_t(sy) * s.pitch;
-    for (int chunk = s.spans[sy].begin; chunk < s.spans[sy].end; ++chunk) {
+    for (int chunk = s.span_begin(sy); chunk < s.span_end(sy); ++chunk) {
       const int sx = chunk * kDotChunk, x = x0 + sx;
       const std::size_t at = sprite_row + sx;
       if (x >= 0 && x + kDotChunk <= image.width) {
@@ -83,18 +83,18 @@ template <class Full>
       const int begin = std::max(0, -x), end = std::min(kDotChunk, image.width - x);
       if (begin >= end) continue;
       std::uint8_t* d = row + 4 * (x + begin);
-      OverPart(d, s.fill.data() + at + begin, fill, end - begin);
-      if (has_ring) OverPart(d, s.ring.data() + at + begin, rim, end - begin);
+      OverPart(d, s.fill() + at + begin, fill, end - begin);
+      if (has_ring) OverPart(d, s.ring() + at + begin, rim, end - begin);
     }
   }
 }
 
 void BlitSprite(const DotSprite& s, int x0, int y0, const ChunkColor& fill, const ChunkColor& rim,
                 Image& image) {
-  const bool has_ring = !s.ring.empty();
+  const bool has_ring = s.has_ring;
   ForEachChunk(s, x0, y0, fill, rim, image, [&](std::uint8_t* d, std::size_t at) {
-    OverChunk(d, s.fill.data() + at, fill);
-    if (has_ring) OverChunk(d, s.ring.data() + at, rim);
+    OverChunk(d, s.fill() + at, fill);
+    if (has_ring) OverChunk(d, s.ring() + at, rim);
   });
 }
 
@@ -141,8 +141,8 @@ WARPREEL_AVX2 void BlitSpriteAvx2(const DotSprite& s, int x0, int y0, const Chun
                                   const ChunkColor& rim, Image& image) {
   const __m256i fill_s = Widen(fill.channel), fill_a = Widen(fill.alpha);
   const __m256i rim_s = Widen(rim.channel), rim_a = Widen(rim.alpha);
-  const bool has_ring = !s.ring.empty();
-  const std::uint8_t *cover = s.fill.data(), *ring = s.ring.data();
+  const bool has_ring = s.has_ring;
+  const std::uint8_t *cover = s.fill(), *ring = s.ring();
   ForEachChunk(s, x0, y0, fill, rim, image, [&](std::uint8_t* d, std::size_t at) WARPREEL_AVX2 {
     __m256i px = kOpaque ? OverOpaque16(Widen(d), Spread(cover + at), fill_s)
                          : Over16(Widen(d), Spread(cover + at), fill_s, fill_a);
@@ -177,14 +177,14 @@ WARPREEL_AVX512 void BlitInsideAvx512(const DotSprite& s, int x0, int y0, std::u
                                       std::uint32_t rim_argb, Image& image) {
   namespace v = avx512;
   const v::Color fill = v::ColorOf(argb), rim = v::ColorOf(rim_argb);
-  const bool has_ring = !s.ring.empty();
+  const bool has_ring = s.has_ring;
   const int full = s.pitch / 8;
   const bool half = s.pitch % 8 != 0;
   // A step of eight pixels, or the row's last four as a half step: the sprite's planes are read
   // no further than the row's pitch (the last row's end is the end of the plane)
   // (the planes' addresses in locals: the stores to the image could alias the vectors'
   // members, so the compiler would load them again for every step)
-  const std::uint8_t *cover = s.fill.data(), *ring = s.ring.data();
+  const std::uint8_t *cover = s.fill(), *ring = s.ring();
   const auto blend = [&](std::uint8_t* d, std::size_t at, auto step) WARPREEL_AVX512 {
     __m512i px = v::Over<kOpaque>(step(d), step.spread(cover + at), fill);
     if (has_ring) px = v::Over<false>(px, step.spread(ring + at), rim);
@@ -358,11 +358,11 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
     // The coverage too, but not big dots': their rows are long enough for the hardware's own
     // prefetch, and they would evict the other dots' lines
     constexpr std::size_t kMaxFetch = 1024;
-    if (s.fill.size() > kMaxFetch) return;
-    for (std::size_t at = 0; at < s.fill.size(); at += 64) {
-      __builtin_prefetch(s.fill.data() + at);
-      if (!s.ring.empty()) __builtin_prefetch(s.ring.data() + at);
-    }
+    if (s.plane_bytes() > kMaxFetch) return;
+    const std::size_t planes = (s.has_ring ? 2 : 1) * s.plane_bytes();
+    const std::uint8_t* bytes = s.bytes.data();
+    for (std::size_t at = 0; at < planes; at += 64) __builtin_prefetch(bytes + at);
+    __builtin_prefetch(bytes + planes - 1);
   };
   for (std::size_t i = 0; i < std::min(kPlan, n); ++i) {
     ring[i % kRing] = plan(i);

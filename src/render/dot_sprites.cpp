@@ -102,18 +102,16 @@ void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<
   AddDisc(cx, cy, r, size, sign, plane);
 }
 
-/// The plane as bytes in the sprite's padded rows.
-std::vector<std::uint8_t> ToBytes(const std::vector<double>& plane, int size, int pitch) {
-  std::vector<std::uint8_t> bytes(std::size_t(pitch) * size, 0);
+/// The plane as bytes in the sprite's padded rows, from out on.
+void ToBytes(const std::vector<double>& plane, int size, int pitch, std::uint8_t* out) {
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       // std::lround of c * 255 >= 0 (half away from zero), without its call: x - trunc(x) is
       // exact, by Sterbenz's lemma once x >= 1
       const double c = std::clamp(plane[y * size + x], 0.0, 1.0), v = c * 255;
       const int whole = static_cast<int>(v);
-      bytes[std::size_t(y) * pitch + x] = static_cast<std::uint8_t>(whole + (v - whole >= 0.5));
+      out[std::size_t(y) * pitch + x] = static_cast<std::uint8_t>(whole + (v - whole >= 0.5));
     }
-  return bytes;
 }
 
 }  // namespace
@@ -129,29 +127,37 @@ DotSprite MakeDotSprite(int radius_q, int outline_q, int sx, int sy, bool portab
   sprite.size = 2 * sprite.reach + 1;
   sprite.pitch = (sprite.size + kDotChunk - 1) / kDotChunk * kDotChunk;
   const int n = sprite.size;
+  assert(n / kDotChunk + 1 <= 255);  // a span's chunks fit in a byte
   const double cx = sprite.reach + double(sx) / kDotSubpixels;
   const double cy = sprite.reach + double(sy) / kDotSubpixels;
 
+  sprite.has_ring = outline_q > 0;
+  const std::size_t plane_bytes = sprite.plane_bytes();
+  sprite.bytes.assign((sprite.has_ring ? 2 : 1) * plane_bytes + 2 * std::size_t(n), 0);
+  std::uint8_t* fill = sprite.bytes.data();
+  std::uint8_t* ring = fill + plane_bytes;
   std::vector<double> plane(n * n, 0.0);
   AddDisc(cx, cy, r, n, 1, plane, portable);
-  sprite.fill = ToBytes(plane, n, sprite.pitch);
-  if (outline_q > 0) {
+  ToBytes(plane, n, sprite.pitch, fill);
+  if (sprite.has_ring) {
     // An SVG stroke of width w on a circle of radius r covers r - w/2 < |x| < r + w/2.
     std::fill(plane.begin(), plane.end(), 0.0);
     AddDisc(cx, cy, r + half_rim, n, 1, plane, portable);
     AddDisc(cx, cy, r - half_rim, n, -1, plane, portable);
-    sprite.ring = ToBytes(plane, n, sprite.pitch);
+    ToBytes(plane, n, sprite.pitch, ring);
   }
 
-  sprite.spans.resize(n);
+  std::uint8_t* spans = sprite.bytes.data() + (sprite.has_ring ? 2 : 1) * plane_bytes;
   for (int y = 0; y < n; ++y) {
     int first = n, last = -1;
     for (int x = 0; x < n; ++x) {
       const std::size_t at = std::size_t(y) * sprite.pitch + x;
-      if (sprite.fill[at] || (!sprite.ring.empty() && sprite.ring[at]))
-        first = std::min(first, x), last = x;
+      if (fill[at] || (sprite.has_ring && ring[at])) first = std::min(first, x), last = x;
     }
-    if (last >= 0) sprite.spans[y] = {first / kDotChunk, last / kDotChunk + 1};
+    if (last >= 0) {
+      spans[2 * y] = static_cast<std::uint8_t>(first / kDotChunk);
+      spans[2 * y + 1] = static_cast<std::uint8_t>(last / kDotChunk + 1);
+    }
   }
   return sprite;
 }
@@ -180,9 +186,7 @@ const DotSprite* SharedDotSprites::get(int radius_q, int outline_q, int sx, int 
   if (state == kEmpty && bytes() <= budget_ &&
       slot.state.compare_exchange_strong(state, kBuilding, std::memory_order_acquire)) {
     slot.sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
-    bytes_.fetch_add(slot.sprite.fill.size() + slot.sprite.ring.size() +
-                         slot.sprite.spans.size() * sizeof(SpriteSpan),
-                     std::memory_order_relaxed);
+    bytes_.fetch_add(slot.sprite.bytes.size(), std::memory_order_relaxed);
     slot.state.store(kBuilt, std::memory_order_release);
     return &slot.sprite;
   }
@@ -221,7 +225,7 @@ const DotSprite& DotSprites::get(int radius_q, int outline_q, int sx, int sy) {
   DotSprite& sprite = shape->offsets[sy * kDotSubpixels + sx];
   if (sprite.size == 0) {
     sprite = MakeDotSprite(radius_q, outline_q, sx, sy);
-    bytes_ += sprite.fill.size() + sprite.ring.size() + sprite.spans.size() * sizeof(SpriteSpan);
+    bytes_ += sprite.bytes.size();
   }
   return sprite;
 }

@@ -22,24 +22,32 @@ inline constexpr float kMaxDotRadius = 64;
 /// loop has a fixed trip count and compiles to vector code at -O2.
 inline constexpr int kDotChunk = 4;
 
-/// Chunks [begin, end) of a sprite row whose coverage is not zero.
-struct SpriteSpan {
-  int begin = 0, end = 0;
-};
-
 /// The 8-bit coverage of one dot shape at one subpixel offset, a byte per pixel: the blitter
 /// spreads it over the four bytes of the ARGB32 pixel it blends into. (Stored four times per
 /// pixel, with the rim's blend tabled, the sprites of dots with continuous radii took 4-6 times
 /// the memory, far more than the cache, and the blend waited on its loads.)
 /// The dot's centre lies in pixel (reach, reach); pixels past size in a row have coverage 0.
+/// Its planes and spans are one block: a dot's blend reads its sprite from one place (dots sized
+/// by weight use thousands of sprites a frame, each a wait on memory).
 struct DotSprite {
   int size = 0;  ///< width and height of the covered square, px
   int reach = 0;
-  int pitch = 0;                   ///< pixels per stored row: size rounded up to kDotChunk
-  std::vector<std::uint8_t> fill;  ///< the disc of the dot's radius, pitch * size bytes
-  std::vector<std::uint8_t>
-      ring;                       ///< the rim, an annulus centred on the disc's edge; empty if none
-  std::vector<SpriteSpan> spans;  ///< per row, the chunks where fill or ring is not zero
+  int pitch = 0;  ///< pixels per stored row: size rounded up to kDotChunk
+  bool has_ring = false;
+  /// The disc of the dot's radius (pitch * size bytes); then, if has_ring, the rim's, an annulus
+  /// centred on the disc's edge (as many); then per row the chunks [begin, end) where either is
+  /// not zero, a byte each (the blitter's radii and rims make sprites at most 193 px wide).
+  std::vector<std::uint8_t> bytes;
+
+  std::size_t plane_bytes() const { return std::size_t(pitch) * size; }
+  const std::uint8_t* fill() const { return bytes.data(); }
+  /// Null if the dot has no rim.
+  const std::uint8_t* ring() const { return has_ring ? bytes.data() + plane_bytes() : nullptr; }
+  int span_begin(int row) const { return spans()[2 * row]; }
+  int span_end(int row) const { return spans()[2 * row + 1]; }
+
+ private:
+  const std::uint8_t* spans() const { return bytes.data() + (has_ring ? 2 : 1) * plane_bytes(); }
 };
 
 /// Builds the sprite of a disc of radius radius_q and a rim of width outline_q (both in
@@ -78,7 +86,7 @@ class SharedDotSprites {
   std::size_t bytes() const { return bytes_.load(std::memory_order_relaxed); }
 
  private:
-  struct Slot {
+  struct alignas(64) Slot {              // a cache line each
     std::atomic<std::uint8_t> state{0};  ///< kEmpty, kBuilding, kBuilt
     DotSprite sprite;                    ///< read once state is kBuilt (acquire)
   };
