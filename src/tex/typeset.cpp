@@ -95,7 +95,10 @@ Tools FindTools(const FormulaCache& cache, const Limits& limits, TypesetCounts& 
     tools.versions = version(tools.latex) + "\n" + version(tools.dvisvgm) + "\n";
     cache.store_note(note, tools.versions);
   }
-  cache.store_note("tools-last", tools.versions);
+  // (rewritten only when it changes: replacing a file made the render's first thread wait on the
+  // disk, 1-5 ms, for the old one's blocks to be discarded)
+  if (cache.load_note("tools-last") != tools.versions)
+    cache.store_note("tools-last", tools.versions);
   return tools;
 }
 
