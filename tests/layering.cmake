@@ -3,7 +3,7 @@
 # own is always allowed); a folder not listed here fails too, so a new one must be placed.
 #   cmake -DSRC=<source>/src -P tests/layering.cmake
 set(uses_math "")
-set(uses_pixels "")
+set(uses_pixels math)
 set(uses_tex math)
 set(uses_warps math)
 set(uses_formula math warps)

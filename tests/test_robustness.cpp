@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <future>
+#include <mutex>
+#include <set>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -17,7 +19,9 @@
 #include <sys/resource.h>
 
 #include "app/memory.h"
+#include "app/pipeline.h"
 #include "cli.h"
+#include "math/per_thread.h"
 #include "pixels/pages.h"
 
 using namespace warpreel::test;
@@ -801,4 +805,66 @@ TEST_CASE("extreme sizes: 1 point, 1 frame, 16x16, a million-point still", "[rob
   INFO(million.output);
   CHECK(million.status == 0);
   CHECK(fs::file_size(dir.path / "million.png") > 1000);
+}
+
+namespace {
+struct Counted {
+  static inline std::atomic<int> alive{0};
+  int value = 0;
+  Counted() { ++alive; }
+  ~Counted() { --alive; }
+};
+struct MineTag;
+struct OtherTag;
+}  // namespace
+
+TEST_CASE("a thread's own scratch is its own, and ends with the thread", "[robust]") {
+  Counted& mine = warpreel::PerThread<Counted, MineTag>();
+  mine.value = -1;
+  const int before = Counted::alive;
+  std::vector<std::thread> threads;
+  std::atomic<int> fresh{0}, kept{0};
+  for (int i = 1; i <= 4; ++i)
+    threads.emplace_back([&, i] {
+      Counted& own = warpreel::PerThread<Counted, MineTag>();
+      fresh += own.value == 0;
+      own.value = i;
+      kept += &warpreel::PerThread<Counted, MineTag>() == &own && own.value == i;
+      // another call site's is another object
+      kept += &warpreel::PerThread<Counted, OtherTag>() != &own;
+    });
+  for (std::thread& t : threads) t.join();
+  CHECK(fresh == 4);
+  CHECK(kept == 8);
+  CHECK(Counted::alive == before);  // the threads' objects went with them
+  CHECK(&warpreel::PerThread<Counted, MineTag>() == &mine);
+  CHECK(mine.value == -1);
+}
+
+TEST_CASE("a thread reserve runs tasks on its threads, then on new ones", "[robust]") {
+  std::mutex mutex;
+  std::set<std::thread::id> ids;
+  std::atomic<int> ran{0};
+  {
+    warpreel::ThreadReserve reserve(2);
+    std::vector<warpreel::ThreadReserve::Task> tasks;
+    for (int i = 0; i < 3; ++i)
+      tasks.push_back(reserve.run([&] {
+        std::lock_guard lock(mutex);
+        ids.insert(std::this_thread::get_id());
+        ++ran;
+      }));
+    tasks[0].join();
+    tasks[0].join();  // joining again is nothing
+    for (warpreel::ThreadReserve::Task& t : tasks) t.join();
+    CHECK(ran == 3);
+    CHECK(ids.size() == 3);  // a thread a task
+    CHECK(ids.count(std::this_thread::get_id()) == 0);
+    // a task not joined by hand is joined when it goes
+    { warpreel::ThreadReserve::Task later = reserve.run([&] { ++ran; }); }
+    CHECK(ran == 4);
+  }
+  // a reserve whose threads are never used ends them
+  { warpreel::ThreadReserve unused(3); }
+  SUCCEED();
 }

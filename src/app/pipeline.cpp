@@ -91,6 +91,80 @@ std::size_t PagesAheadFor(const RenderJob& job) {
 
 }  // namespace
 
+struct ThreadReserve::Task::Slot {
+  std::mutex mutex;
+  std::condition_variable given;
+  std::function<void()> task;  ///< set once, under mutex
+  bool quit = false;           ///< the reserve ends without a task for this thread
+  std::thread thread;
+};
+
+ThreadReserve::ThreadReserve(int count) {
+  for (int i = 0; i < count; ++i) {
+    auto slot = std::make_shared<Task::Slot>();
+    slot->thread = std::thread([s = slot.get()] {
+      std::function<void()> task;
+      {
+        std::unique_lock lock(s->mutex);
+        s->given.wait(lock, [&] { return s->task || s->quit; });
+        if (!s->task) return;
+        task = std::move(s->task);
+      }
+      task();
+    });
+    idle_.push_back(std::move(slot));
+  }
+}
+
+ThreadReserve::~ThreadReserve() {
+  for (const std::shared_ptr<Task::Slot>& slot : idle_) {
+    {
+      std::lock_guard lock(slot->mutex);
+      slot->quit = true;
+    }
+    slot->given.notify_one();
+    slot->thread.join();
+  }
+}
+
+ThreadReserve::Task ThreadReserve::run(std::function<void()> task) {
+  Task started;
+  std::shared_ptr<Task::Slot> slot;
+  {
+    std::lock_guard lock(mutex_);
+    if (!idle_.empty()) {
+      slot = std::move(idle_.back());
+      idle_.pop_back();
+    }
+  }
+  if (!slot) {
+    started.thread_ = std::thread(std::move(task));
+    return started;
+  }
+  {
+    std::lock_guard lock(slot->mutex);
+    slot->task = std::move(task);
+  }
+  slot->given.notify_one();
+  started.slot_ = std::move(slot);
+  return started;
+}
+
+ThreadReserve::Task& ThreadReserve::Task::operator=(Task&& other) noexcept {
+  join();
+  slot_ = std::move(other.slot_);
+  thread_ = std::move(other.thread_);
+  return *this;
+}
+
+void ThreadReserve::Task::join() {
+  if (slot_) {
+    slot_->thread.join();  // it ends with its task
+    slot_.reset();
+  }
+  if (thread_.joinable()) thread_.join();
+}
+
 RenderStats RunRender(const RenderJob& job) {
   auto start = std::chrono::steady_clock::now();
   StageCache cache(*job.scene);
@@ -99,13 +173,18 @@ RenderStats RunRender(const RenderJob& job) {
   // Opening x264 takes 15-35 ms, and a worker's first frame (fonts, dot sprites) as long: the
   // encoder opens on a thread of its own while the workers draw, and they take their converters
   // once it is open.
+  ThreadReserve none(0);
+  ThreadReserve& reserve = job.reserve ? *job.reserve : none;
+  std::packaged_task<std::unique_ptr<VideoEncoder>()> open;
   std::future<std::unique_ptr<VideoEncoder>> opening;
+  ThreadReserve::Task opener;  // (joined before open is destroyed)
   if (job.format) {
     EncodeSettings settings = job.encode;
     settings.width = job.width, settings.height = job.height, settings.fps = job.fps;
-    opening = std::async(std::launch::async, [&job, settings] {
-      return VideoEncoder::Open(job.video_path, *job.format, settings);
-    });
+    open = std::packaged_task<std::unique_ptr<VideoEncoder>()>(
+        [&job, settings] { return VideoEncoder::Open(job.video_path, *job.format, settings); });
+    opening = open.get_future();
+    opener = reserve.run([&open] { open(); });
   }
   std::promise<VideoEncoder*> opened;
   const std::shared_future<VideoEncoder*> encoder_ready = opened.get_future().share();
@@ -233,8 +312,8 @@ RenderStats RunRender(const RenderJob& job) {
       }
     };
 
-    std::vector<std::thread> pool;
-    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+    std::vector<ThreadReserve::Task> pool;
+    for (int i = 0; i < threads; ++i) pool.push_back(reserve.run(worker));
     try {
       if (opening.valid()) {
         try {
@@ -312,7 +391,7 @@ RenderStats RunRender(const RenderJob& job) {
       stop = stop || failure;
     }
     room.notify_all();
-    for (std::thread& t : pool) t.join();
+    for (ThreadReserve::Task& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
     ThrowIfInterrupted();
     if (encoder) encoder->end_pass(pass);

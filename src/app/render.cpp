@@ -87,6 +87,11 @@ void PrepareFolder(const std::string& dir, const char* flag) {
 
 int Run(const RenderOptions& o) {
   const bool frames_only = o.output.empty() && (!o.svg_dir.empty() || !o.png_dir.empty());
+  unsigned hw = std::thread::hardware_concurrency();
+  int threads = o.threads > 0 ? o.threads : static_cast<int>(hw ? std::min(hw, 8u) : 2u);
+  // The workers' threads and the encoder's opening one, made before the module starts loading
+  // (see ThreadReserve)
+  ThreadReserve reserve(frames_only ? 0 : threads + 1);
   if (!frames_only) PreloadEncodeModule();
   Scene scene = LoadSceneFromOptions(o.scene);
   FrameSize size = ResolveFrameSize(o.frame);
@@ -124,11 +129,10 @@ int Run(const RenderOptions& o) {
 
   double work = (last - first) * (kSecondsPerPixel * size.width * size.height + kSecondsPerDot * scene.count);
   if (work > kHugeSeconds && !o.scene.allow_huge)
-    throw UserError(fmt::format("{} frames of {}x{} with {} points are about {:.0f} hours of one core's work; pass "
-                                "--allow-huge to insist",
-                                last - first, size.width, size.height, scene.count, work / 3600));
-  unsigned hw = std::thread::hardware_concurrency();
-  int threads = o.threads > 0 ? o.threads : static_cast<int>(hw ? std::min(hw, 8u) : 2u);
+    throw UserError(fmt::format(
+        "{} frames of {}x{} with {} points are about {:.0f} hours of one core's work; pass "
+        "--allow-huge to insist",
+        last - first, size.width, size.height, scene.count, work / 3600));
   CheckMemory(scene, size, threads, format.has_value(), o.scene.allow_huge);
   if (!o.svg_dir.empty()) PrepareFolder(o.svg_dir, "--svg-frames");
   if (!o.png_dir.empty()) PrepareFolder(o.png_dir, "--png-frames");
@@ -156,6 +160,7 @@ int Run(const RenderOptions& o) {
   job.encode.gif_dither = o.dither;
   job.png_dir = o.png_dir, job.svg_dir = o.svg_dir;
   job.progress = ProgressWanted(o.quiet);
+  job.reserve = &reserve;
   RenderStats stats;
   try {
     stats = RunRender(job);

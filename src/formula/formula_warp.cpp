@@ -13,6 +13,7 @@
 #include "formula/functions.h"
 #include "math/error.h"
 #include "math/names.h"
+#include "math/per_thread.h"
 #include "warps/adapter.h"
 
 namespace warpreel::formula {
@@ -145,7 +146,8 @@ FormulaWarp::FormulaWarp(Spec spec) : spec_(std::move(spec)), id_(g_next_id++) {
 FormulaWarp::~FormulaWarp() = default;
 
 FormulaWarp::Evaluator& FormulaWarp::evaluator() const {
-  thread_local std::unordered_map<std::uint64_t, std::unique_ptr<Evaluator>> evaluators;
+  auto& evaluators = PerThread<std::unordered_map<std::uint64_t, std::unique_ptr<Evaluator>>,
+                               struct EvaluatorScratch>();
   std::unique_ptr<Evaluator>& e = evaluators[id_];
   if (!e) {
     // A page that reloads its scene makes new warps; the old ones' parsers go

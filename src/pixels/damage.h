@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "math/per_thread.h"
+
 namespace warpreel {
 
 struct Damage {
@@ -65,7 +67,7 @@ struct Damage {
   /// is scanned: testing every row for every column cost the YUV conversion 9%.)
   template <class F>
   void ForEachRun(int top, int bottom, F f) const {
-    thread_local std::vector<std::uint8_t> any;
+    std::vector<std::uint8_t>& any = PerThread<std::vector<std::uint8_t>, struct AnyScratch>();
     const auto row = [&](int r) {
       return tiles.begin() + static_cast<std::ptrdiff_t>(r) * columns;
     };

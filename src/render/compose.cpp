@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "math/per_thread.h"
 #include "render/colormap.h"
 #include "render/depth_order.h"
 #include "render/labels.h"
@@ -46,7 +47,7 @@ void PreparePoints(const Stage& stage, const WarpParams& params, const std::vect
   out.radii.clear();
   out.mean = out.variance = 0;
   if (!stage.integrand) return;
-  thread_local std::vector<double> weight;
+  std::vector<double>& weight = PerThread<std::vector<double>, struct WeightScratch>();
   weight.resize(x.size());
   double sum = 0, sum2 = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -267,7 +268,8 @@ const StagePoints& Composer::PointsOf(int p, int k, const WarpParams& params,
     bool rolls = false;  ///< points.roll_targets are these points'
     bool by_density = false;
   };
-  thread_local std::vector<std::unique_ptr<Live>> live;
+  std::vector<std::unique_ptr<Live>>& live =
+      PerThread<std::vector<std::unique_ptr<Live>>, struct LiveScratch>();
   std::erase_if(live, [&](const auto& e) { return e->composer != serial_; });
   auto it =
       std::find_if(live.begin(), live.end(), [&](const auto& e) { return e->p == p && e->k == k; });
@@ -381,10 +383,11 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   const CameraFrame frame = camera.Frame();
   // Scratch kept by each thread from frame to frame: a 10k-point frame no longer allocates and
   // zeroes 400 kB to overwrite it
-  thread_local std::vector<Vec3> moved;
+  std::vector<Vec3>& moved = PerThread<std::vector<Vec3>, struct MovedScratch>();
   // Back to front: by depth, then by id
-  thread_local std::vector<std::uint64_t> depth_keys;
-  thread_local std::vector<int> order;
+  std::vector<std::uint64_t>& depth_keys =
+      PerThread<std::vector<std::uint64_t>, struct DepthKeyScratch>();
+  std::vector<int>& order = PerThread<std::vector<int>, struct OrderScratch>();
   depth_keys.resize(n);
   // Held, the points are where the stage puts them
   const std::vector<Vec3>* world_of = &sa.world;
@@ -408,8 +411,8 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
     DrawDensityBar(layout.centre.x + layout.width / 2 - 70 * px, layout.centre.y, px, list);
   // Coloured by density, every point's colour is worked out first, in id order, eight at a time
   // (one at a time in the loop below they were ~2.6 ms of triangle_formulas' 20k-point frame)
-  thread_local std::vector<double> relative;
-  thread_local std::vector<Rgba> by_density;
+  std::vector<double>& relative = PerThread<std::vector<double>, struct RelativeScratch>();
+  std::vector<Rgba>& by_density = PerThread<std::vector<Rgba>, struct DensityColorScratch>();
   if (view.color_density) {
     relative.resize(n);
     by_density.resize(n);
@@ -428,8 +431,9 @@ void Composer::DrawPanel(int p, const PanelTime& time, DrawList& list) const {
   // id order, reading every array in turn; the dots are then copied into their batches in depth
   // order, one read of a dot each (made in depth order, each dot read its place, sizes, colour
   // and flag from five arrays scattered over 200 kB, each a wait on memory)
-  thread_local std::vector<Dot> made;
-  thread_local std::vector<std::uint8_t> shown;  // (non-finite points are not drawn)
+  std::vector<Dot>& made = PerThread<std::vector<Dot>, struct MadeScratch>();
+  // (non-finite points are not drawn)
+  std::vector<std::uint8_t>& shown = PerThread<std::vector<std::uint8_t>, struct ShownScratch>();
   made.resize(n);
   shown.resize(n);
   bool sorted = true;  // as the ids ascend, the keys are sorted when the depths do not descend

@@ -1,4 +1,5 @@
 #include "render/depth_order.h"
+#include "math/per_thread.h"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +17,8 @@ void SortByDepth(const std::vector<std::uint64_t>& keys, std::vector<int>& ids) 
     int id;
   };
   const int n = static_cast<int>(keys.size());
-  thread_local std::vector<Entry> entries, scratch;
+  std::vector<Entry>& entries = PerThread<std::vector<Entry>, struct EntryScratch>();
+  std::vector<Entry>& scratch = PerThread<std::vector<Entry>, struct SortScratch>();
   entries.resize(n);
   scratch.resize(n);
   ids.resize(n);

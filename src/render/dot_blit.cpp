@@ -9,6 +9,7 @@
 #include <immintrin.h>
 #endif
 
+#include "math/per_thread.h"
 #include "render/blend_avx512.h"
 #include "render/raster_color.h"
 
@@ -315,7 +316,7 @@ void BlitDots(const DotBatch& batch, Image& image, DotSprites& sprites, BlitPath
   };
   // The dots' colours as premultiplied words first, four at a time where the CPU can (one at a
   // time, each was 6-8% of drawing ggx and triangle)
-  thread_local std::vector<std::uint32_t> argbs;
+  std::vector<std::uint32_t>& argbs = PerThread<std::vector<std::uint32_t>, struct ArgbScratch>();
   ArgbOfDots(batch.dots, argbs, path);
   const auto plan = [&](std::size_t i) {
     const Dot& dot = batch.dots[i];

@@ -1,4 +1,5 @@
 #include "warps/microfacet.h"
+#include "math/per_thread.h"
 
 #include <bit>
 #include <cstdint>
@@ -18,8 +19,9 @@ void GgxNdf::SampleEach(const double* u, int stride, int n, const WarpParams& pa
     }
     return;
   }
-  thread_local std::vector<std::uint64_t> kept_u1;
-  thread_local std::vector<Vec2> kept;
+  std::vector<std::uint64_t>& kept_u1 =
+      PerThread<std::vector<std::uint64_t>, struct KeptU1Scratch>();
+  std::vector<Vec2>& kept = PerThread<std::vector<Vec2>, struct KeptScratch>();
   if (kept.size() < std::size_t(n)) {
     kept_u1.resize(n, ~std::uint64_t{0});  // a NaN's bits: no uniform has them
     kept.resize(n);
