@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <limits>
 #include <numeric>
@@ -523,8 +524,18 @@ TEST_CASE("a sprite cache that starts over returns the same sprites", "[render]"
 
 TEST_CASE("caches sharing sprites across threads return MakeDotSprite's sprites", "[render]") {
   // Three threads asking for the same few hundred sprites in different orders, so that some
-  // find a sprite another built and some wait for one being built; then a budget that runs out
-  const auto run = [](std::size_t budget) {
+  // find a sprite another built and some wait for one being built (or, if its builder is slow,
+  // build a copy of their own); then a budget that runs out
+  const auto keys = [](int t) {
+    std::mt19937 rng(t);
+    std::vector<std::array<int, 4>> k;
+    for (int i = 0; i < 600; ++i) {
+      const int radius_q = 20 + int(rng() % 12), sx = int(rng() % 16), sy = int(rng() % 4);
+      k.push_back({radius_q, i % 5 == 0 ? 0 : 10, sx, sy});
+    }
+    return k;
+  };
+  const auto run = [&](std::size_t budget) {
     auto shared = std::make_shared<SharedDotSprites>(budget);
     std::atomic<int> wrong{0}, from_shared{0};
     std::vector<std::thread> threads;
@@ -532,10 +543,7 @@ TEST_CASE("caches sharing sprites across threads return MakeDotSprite's sprites"
       threads.emplace_back([&, t] {
         DotSprites own;
         own.share(shared);
-        std::mt19937 rng(t);
-        for (int i = 0; i < 600; ++i) {
-          const int radius_q = 20 + int(rng() % 12), sx = int(rng() % 16), sy = int(rng() % 4);
-          const int outline_q = i % 5 == 0 ? 0 : 10;
+        for (const auto& [radius_q, outline_q, sx, sy] : keys(t)) {
           const DotSprite& s = own.get(radius_q, outline_q, sx, sy);
           from_shared += &s == shared->slot(radius_q, outline_q, sx, sy);
           const DotSprite fresh = MakeDotSprite(radius_q, outline_q, sx, sy);
@@ -545,14 +553,25 @@ TEST_CASE("caches sharing sprites across threads return MakeDotSprite's sprites"
       });
     for (std::thread& t : threads) t.join();
     CHECK(wrong == 0);
-    return std::pair(from_shared.load(), shared->bytes());
+    // Every sprite asked for was built in the store once, by whichever thread asked first: a
+    // cache sharing it now finds them all there
+    DotSprites later;
+    later.share(shared);
+    int all_there = 0;
+    for (int t = 0; t < 3; ++t)
+      for (const auto& [radius_q, outline_q, sx, sy] : keys(t))
+        all_there +=
+            &later.get(radius_q, outline_q, sx, sy) == shared->slot(radius_q, outline_q, sx, sy);
+    return std::tuple(from_shared.load(), all_there, shared->bytes());
   };
-  const auto [all_shared, bytes] = run(std::size_t(64) << 20);
-  CHECK(all_shared == 1800);
+  const auto [from_store, all_there, bytes] = run(std::size_t(64) << 20);
+  CHECK(from_store > 0);
+  CHECK(all_there == 1800);
   CHECK(bytes > 0);
-  const auto [some_shared, capped] = run(200000);  // room for a few shapes only
+  const auto [some_shared, some_there, capped] = run(200000);  // room for a few shapes only
   CHECK(some_shared > 0);
-  CHECK(some_shared < 1800);
+  CHECK(some_there > 0);
+  CHECK(some_there < 1800);
   CHECK(capped < 400000);
 }
 

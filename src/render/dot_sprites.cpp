@@ -190,8 +190,13 @@ const DotSprite* SharedDotSprites::get(int radius_q, int outline_q, int sx, int 
     slot.state.store(kBuilt, std::memory_order_release);
     return &slot.sprite;
   }
-  // Another thread builds it: a few microseconds
-  while (state == kBuilding) {
+  // Another thread builds it: a few microseconds, unless that thread has lost its core (the
+  // workers run at the lowest priority, beside x264's threads). Past about a build's time the
+  // caller builds a copy of its own instead of waiting on: the workers draw frames in step and
+  // need the same new sprites together, and their waits were 1.4% of importance_sampling's CPU.
+  constexpr int kMaxSpins = 256;  // ~5 us of pauses
+  for (int spins = 0; state == kBuilding; ++spins) {
+    if (spins == kMaxSpins) return nullptr;
 #if defined(__x86_64__)
     _mm_pause();
 #endif

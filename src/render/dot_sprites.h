@@ -67,8 +67,8 @@ class SharedDotSprites {
   SharedDotSprites(const SharedDotSprites&) = delete;
   SharedDotSprites& operator=(const SharedDotSprites&) = delete;
   /// The sprite for MakeDotSprite(radius_q, outline_q, sx, sy), built by this thread on first
-  /// use (or waited for while another thread builds it); null past the budget, or for a radius
-  /// or rim beyond the blitter's.
+  /// use (or waited for a moment while another thread builds it); null past the budget, for a
+  /// radius or rim beyond the blitter's, or while another thread takes longer than a build.
   const DotSprite* get(int radius_q, int outline_q, int sx, int sy);
   /// Where get() finds the sprite if its shape is here, built or not (to fetch its header).
   const DotSprite* slot(int radius_q, int outline_q, int sx, int sy) const {
