@@ -37,7 +37,7 @@ namespace {
 // Drawn frames that may be finished ahead of the one the encoder waits for, per worker (a 1080p
 // frame in the window is 3 MB of YUV). Repeats of a held frame cost nothing to keep and do not
 // count, so the workers draw a hold's next move while x264 encodes the hold, which it does on
-// less than two cores (triangle_formulas, 0-239 at ultrafast: 1.15 -> 1.11 of the floor's wall
+// less than two cores (triangle_formulas, 0-239 at ultrafast: 1.13 -> 1.11 of the floor's wall
 // time; the window in all frames, 3 interleaved rounds); up to this many windows of frames ahead.
 constexpr int kWindowPerThread = 3;
 constexpr int kMaxAheadPerWindow = 64;
