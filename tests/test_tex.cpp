@@ -3,6 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <map>
+#include <string>
+
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "math/error.h"
@@ -136,8 +140,21 @@ TEST_CASE("formulas are typeset in one TeX run, then come from the cache with no
   // Two version queries, one latex and one dvisvgm for the two distinct formulas
   CHECK(cold.processes == 4);
   CHECK(cold.typeset == 2);
+  // The warm run writes nothing: every file of the cache keeps its inode (a rewrite, through a
+  // temporary renamed over it, would give a new one)
+  const auto inodes = [&] {
+    std::map<std::string, ino_t> seen;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path / "cache")) {
+      struct stat st {};
+      if (stat(e.path().c_str(), &st) == 0) seen[e.path().filename().string()] = st.st_ino;
+    }
+    return seen;
+  };
+  const auto before = inodes();
   const std::vector<tex::Formula> second =
       tex::TypesetFormulas(formulas, InFolder(dir.path), &warm);
+  CHECK(before.count("tools-last") == 1);
+  CHECK(inodes() == before);
   CHECK(warm.processes == 0);
   CHECK(warm.cached == 2);
   CHECK(first == second);
