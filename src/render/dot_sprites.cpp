@@ -46,49 +46,85 @@ void AddDisc(double cx, double cy, double r, int size, double sign, std::vector<
 // for a read of an uninitialised value (GCC bug 105593)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// Eight pixel columns' chords at one of kColumnsPerPixel positions across each pixel.
+struct Column {
+  __m512d top, bottom;
+  __m256i first, last;
+  int lo, hi;  // the rows any live lane reaches
+  __mmask8 live;
+};
+
+/// Adds the chords of columns [0, count) to the cells of rows [py0, py0 + kRows) (those inside
+/// the plane) and columns px0 + the lanes of inside, each row's sums in a register throughout.
+/// Returns the next row.
+template <int kRows>
+WARPREEL_AVX512 inline int AddChords(const Column* columns, int count, int py0, int size, int px0,
+                                     __mmask8 inside, __m512d weight, std::vector<double>& plane) {
+  const int rows = std::min(kRows, size - py0);
+  const __m512d zero = _mm512_setzero_pd();
+  __m512d sum[kRows];
+  for (int i = 0; i < kRows; ++i)
+    sum[i] = i < rows ? _mm512_maskz_loadu_pd(inside, plane.data() + (py0 + i) * size + px0) : zero;
+  for (int j = 0; j < count; ++j) {
+    const Column& c = columns[j];
+    if (c.hi < py0 || c.lo >= py0 + rows) continue;
+    for (int i = 0; i < kRows; ++i) {
+      const int py = py0 + i;
+      const __m256i row = _mm256_set1_epi32(py);
+      const __mmask8 adds = c.live & _mm256_cmp_epi32_mask(c.first, row, _MM_CMPINT_LE) &
+                            _mm256_cmp_epi32_mask(row, c.last, _MM_CMPINT_LE);
+      const __m512d chord = _mm512_sub_pd(_mm512_min_pd(c.bottom, _mm512_set1_pd(py + 1)),
+                                          _mm512_max_pd(c.top, _mm512_set1_pd(py)));
+      sum[i] = _mm512_mask_add_pd(sum[i], adds, sum[i],
+                                  _mm512_mul_pd(_mm512_max_pd(zero, chord), weight));
+    }
+  }
+  for (int i = 0; i < rows; ++i)
+    _mm512_mask_storeu_pd(plane.data() + (py0 + i) * size + px0, inside, sum[i]);
+  return py0 + rows;
+}
+
 /// AddDisc for eight pixel columns at a time, a lane each: every lane does its column's
 /// operations in AddDisc's order (a cell only ever receives its own column's chords, k by k), and
 /// the file is compiled without fused multiply-adds, so the same doubles. min_pd(a, b) is
 /// a < b ? a : b and max_pd(a, b) is a > b ? a : b, so std::min(x, y) is min_pd(y, x) and
-/// std::max(x, y) is max_pd(y, x), zeros' signs included.
+/// std::max(x, y) is max_pd(y, x), zeros' signs included. The columns' chords are found first,
+/// then eight rows at a time take their 32 in registers: a cell read and written back once
+/// instead of once a column (each write's masked load waited on the last one's masked store).
 WARPREEL_AVX512 void AddDiscAvx512(double cx, double cy, double r, int size, double sign,
                                    std::vector<double>& plane) {
   if (r <= 0) return;
   const __m512d weight = _mm512_set1_pd(sign / kColumnsPerPixel);
   const __m512d vr = _mm512_set1_pd(r), r2 = _mm512_set1_pd(r * r);
-  const __m512d vcx = _mm512_set1_pd(cx), vcy = _mm512_set1_pd(cy), zero = _mm512_setzero_pd();
+  const __m512d vcx = _mm512_set1_pd(cx), vcy = _mm512_set1_pd(cy);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  Column columns[kColumnsPerPixel];
   for (int px0 = 0; px0 < size; px0 += 8) {
     const __mmask8 inside = static_cast<__mmask8>((1u << std::min(8, size - px0)) - 1);
     const __m512d px = _mm512_cvtepi32_pd(_mm256_add_epi32(_mm256_set1_epi32(px0), lanes));
+    int count = 0;  // columns with a live lane, in k's order
     for (int k = 0; k < kColumnsPerPixel; ++k) {
       const __m512d dx =
           _mm512_sub_pd(_mm512_add_pd(px, _mm512_set1_pd((k + 0.5) / kColumnsPerPixel)), vcx);
       const __mmask8 live = inside & _mm512_cmp_pd_mask(_mm512_abs_pd(dx), vr, _CMP_LT_OQ);
       if (!live) continue;
+      Column& c = columns[count++];
       const __m512d h = _mm512_maskz_sqrt_pd(live, _mm512_sub_pd(r2, _mm512_mul_pd(dx, dx)));
-      const __m512d top = _mm512_sub_pd(vcy, h), bottom = _mm512_add_pd(vcy, h);
+      c.top = _mm512_sub_pd(vcy, h), c.bottom = _mm512_add_pd(vcy, h);
       constexpr int kDown = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
-      const __m256i first = _mm256_max_epi32(_mm256_setzero_si256(),
-                                             _mm512_cvttpd_epi32(_mm512_roundscale_pd(top, kDown)));
-      const __m256i last = _mm256_min_epi32(
-          _mm256_set1_epi32(size - 1), _mm512_cvttpd_epi32(_mm512_roundscale_pd(bottom, kDown)));
-      // The rows any live lane reaches; each lane adds only in its own range
-      const int lo = _mm512_mask_reduce_min_epi32(live, _mm512_castsi256_si512(first));
-      const int hi = _mm512_mask_reduce_max_epi32(live, _mm512_castsi256_si512(last));
-      for (int py = lo; py <= hi; ++py) {
-        const __m256i row = _mm256_set1_epi32(py);
-        const __mmask8 adds = live & _mm256_cmp_epi32_mask(first, row, _MM_CMPINT_LE) &
-                              _mm256_cmp_epi32_mask(row, last, _MM_CMPINT_LE);
-        const __m512d chord = _mm512_sub_pd(_mm512_min_pd(bottom, _mm512_set1_pd(py + 1)),
-                                            _mm512_max_pd(top, _mm512_set1_pd(py)));
-        if (!adds) continue;
-        double* cells = plane.data() + py * size + px0;
-        const __m512d old = _mm512_maskz_loadu_pd(adds, cells);
-        _mm512_mask_storeu_pd(
-            cells, adds, _mm512_add_pd(old, _mm512_mul_pd(_mm512_max_pd(zero, chord), weight)));
-      }
+      c.first = _mm256_max_epi32(_mm256_setzero_si256(),
+                                 _mm512_cvttpd_epi32(_mm512_roundscale_pd(c.top, kDown)));
+      c.last = _mm256_min_epi32(_mm256_set1_epi32(size - 1),
+                                _mm512_cvttpd_epi32(_mm512_roundscale_pd(c.bottom, kDown)));
+      c.lo = _mm512_mask_reduce_min_epi32(live, _mm512_castsi256_si512(c.first));
+      c.hi = _mm512_mask_reduce_max_epi32(live, _mm512_castsi256_si512(c.last));
+      c.live = live;
     }
+    // Eight rows a step, or four where no more than four are left (the chords of rows past the
+    // plane's are computed and masked off: no lane adds to them)
+    for (int py0 = 0; py0 < size;)
+      py0 = size - py0 > 4 ? AddChords<8>(columns, count, py0, size, px0, inside, weight, plane)
+                           : AddChords<4>(columns, count, py0, size, px0, inside, weight, plane);
   }
 }
 #pragma GCC diagnostic pop
