@@ -253,6 +253,27 @@ TEST_CASE("items drawn over earlier frames leave the pixels of a fresh drawing",
   CheckSequence(lists);
 }
 
+TEST_CASE("tiles cleared at the frame's right edge, narrower than others, leave fresh pixels",
+          "[render]") {
+  // 236 = 7 tiles + 12 columns, 246 = 7 + 22: a run of dirty tiles that is the last one alone is
+  // 12 or 22 pixels wide (the clear's short and overlapping stores), and runs that end there
+  std::mt19937 rng(11);
+  std::vector<DrawList> lists;
+  for (int width : {236, 246}) {
+    for (int i = 0; i < 4; ++i) {
+      lists.push_back(RandomList(rng, width, 40, {0.07f, 0.08f, 0.10f, 1}));
+      DrawList& edge = lists.emplace_back();
+      edge.width = width, edge.height = 40, edge.background = {0.07f, 0.08f, 0.10f, 1};
+      // in the last tile only, to the last pixel and past it
+      const float x = float(width - 6 - 3 * i);
+      edge.items.emplace_back(
+          std::in_place_type<Rect>,
+          Rect{{x, 3.0f + 7 * i}, {float(width + 1), 12.0f + 7 * i}, {1, 0.5f, 0, 1}});
+    }
+  }
+  CheckSequence(lists);
+}
+
 TEST_CASE("every built-in scene's frames, drawn in sequence, match fresh drawings", "[render]") {
   for (const std::string& name : BuiltinSceneNames()) {
     INFO(name);

@@ -12,6 +12,11 @@
 #include <system_error>
 #include <type_traits>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "pixels/cpu.h"
 #include "pixels/pages.h"
 #include "render/dot_blit.h"
 #include "render/dot_sprites.h"
@@ -71,8 +76,30 @@ void DrawRect(cairo_t* cr, const Rect& rect, Damage& damage) {
   damage.mark(x, y, x + w, y + h, 1);
 }
 
+#if defined(__x86_64__)
+/// std::fill(p, p + n, v) 64 bytes a store, aligned ones after the first (std::fill's loop, built
+/// for the baseline x86-64, stores 16 bytes at a time: 0.16 ms of importance_sampling's frame,
+/// 0.55-0.6 of that by these stores, in a test clearing half of a 1080p frame out of cache).
+WARPREEL_AVX512 void FillAvx512(std::uint32_t* p, int n, std::uint32_t v) {
+  const __m512i x = _mm512_set1_epi32(static_cast<int>(v));
+  std::uint32_t* const end = p + n;
+  if (n < 16) {
+    if (n > 0) _mm512_mask_storeu_epi32(p, static_cast<__mmask16>((1u << n) - 1), x);
+    return;
+  }
+  _mm512_storeu_si512(p, x);  // then from p's next 64-byte boundary, and the last 16 again
+  p = reinterpret_cast<std::uint32_t*>((reinterpret_cast<std::uintptr_t>(p) + 64) &
+                                       ~std::uintptr_t(63));
+  for (; p + 16 <= end; p += 16) _mm512_store_si512(p, x);
+  if (p < end) _mm512_storeu_si512(end - 16, x);
+}
+#endif
+
 /// Sets every pixel of the tiles damage marks to its background.
 void ClearTiles(Image& image, const Damage& damage) {
+#if defined(__x86_64__)
+  const bool avx512 = cpu::HasAvx512();
+#endif
   for (int r = 0; r < damage.rows; ++r)
     damage.ForEachRun(r, r, [&](int c0, int c1) {
       const int x0 = c0 * Damage::kTileWidth, x1 = std::min(image.width, c1 * Damage::kTileWidth);
@@ -80,6 +107,12 @@ void ClearTiles(Image& image, const Damage& damage) {
       for (int y = r * Damage::kTileHeight; y < y1; ++y) {
         auto* row =
             reinterpret_cast<std::uint32_t*>(image.pixels.data() + std::size_t(y) * image.stride);
+#if defined(__x86_64__)
+        if (avx512) {
+          FillAvx512(row + x0, x1 - x0, damage.background);
+          continue;
+        }
+#endif
         std::fill(row + x0, row + x1, damage.background);
       }
     });
