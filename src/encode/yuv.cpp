@@ -281,6 +281,46 @@ WARPREEL_AVX2 int ChromaRowAvx2(const ColumnSums& sums, int chroma_width, std::u
   return i;
 }
 
+// GCC 12's intrinsics start from an undefined vector, which -Wmaybe-uninitialized takes for a
+// read of an uninitialised value (GCC bug 105593)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// ChromaRowAvx2 on 16 samples a step, each filtered from its three columns only (the AVX2 code
+/// filters every column and drops the odd ones): the same integers. Returns the samples done.
+WARPREEL_AVX512 int ChromaRowAvx512(const ColumnSums& sums, int chroma_width, std::uint8_t* cb,
+                                    std::uint8_t* cr) {
+  const __m512i cb_br = Pair16x16(kCbB, kCbR), cb_g = Pair16x16(kCbG, 0);
+  const __m512i cr_br = Pair16x16(kCrB, kCrR), cr_g = Pair16x16(kCrG, 0);
+  const __m512i offset = _mm512_set1_epi32(kChromaOffset), zero = _mm512_setzero_si512();
+  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+  // Sample i takes sum indices 2i, 2i+1 and 2i+2, weighted 1 2 1
+  const auto filtered = [&](const std::uint32_t* v) WARPREEL_AVX512 {
+    const __m512i a = _mm512_loadu_si512(v), b = _mm512_loadu_si512(v + 16);
+    const __m512i left = _mm512_permutex2var_epi32(a, even, b);
+    const __m512i centre = _mm512_permutex2var_epi32(a, odd, b);
+    // (index 2i+32, the last sample's right column, alone: the sums end at index width+1)
+    const __m512i right = _mm512_alignr_epi32(_mm512_maskz_loadu_epi32(1, v + 32), left, 1);
+    return _mm512_add_epi32(_mm512_add_epi32(left, right), _mm512_add_epi32(centre, centre));
+  };
+  const auto store = [&](__m512i v, std::uint8_t* out) WARPREEL_AVX512 {
+    // Clamp8, then the low byte of each lane
+    const __m512i clamped = _mm512_min_epi32(_mm512_max_epi32(v, zero), _mm512_set1_epi32(255));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm512_cvtepi32_epi8(clamped));
+  };
+  int i = 0;
+  // The last group reads up to sum index 2i+32 <= width, one short of the repeated edge column
+  for (; i + 16 <= chroma_width; i += 16) {
+    const __m512i br = filtered(sums.br + 2 * i), ga = filtered(sums.ga + 2 * i);
+    const __m512i u = _mm512_add_epi32(_mm512_madd_epi16(br, cb_br), _mm512_madd_epi16(ga, cb_g));
+    const __m512i v = _mm512_add_epi32(_mm512_madd_epi16(br, cr_br), _mm512_madd_epi16(ga, cr_g));
+    store(_mm512_srai_epi32(_mm512_add_epi32(u, offset), kChromaShift), cb + i);
+    store(_mm512_srai_epi32(_mm512_add_epi32(v, offset), kChromaShift), cr + i);
+  }
+  return i;
+}
+#pragma GCC diagnostic pop
+
 bool CpuHasAvx2() {
   return cpu::HasAvx2();
 }
@@ -444,9 +484,13 @@ void ArgbToYuv420(const std::uint8_t* argb, int stride, int width, int height, c
       fill(cr, chroma_done, first, cr_bg, false);
       int chroma = first;
 #ifdef WARPREEL_YUV_AVX2
-      if (simd)
-        chroma += ChromaRowAvx2({sums.br + 2 * first, sums.ga + 2 * first}, last - first,
-                                cb + first, cr + first);
+      if (simd) {
+        const ColumnSums from{sums.br + 2 * first, sums.ga + 2 * first};
+        if (avx512) chroma += ChromaRowAvx512(from, last - first, cb + first, cr + first);
+        const int done = chroma - first;
+        chroma += ChromaRowAvx2({from.br + 2 * done, from.ga + 2 * done}, last - chroma,
+                                cb + chroma, cr + chroma);
+      }
 #endif
       ChromaRow(sums, chroma, last, cb, cr);
       chroma_done = last;
