@@ -941,6 +941,21 @@ TEST_CASE("the line raster's AVX-512 and portable rows give the same pixels", "[
     a.draw(line, fast);
     b.draw(line, portable, true);
   }
+  // Steep pieces of closed zigzags (rounded at both ends: the AVX-512 path covers each over its
+  // box of up to 16 columns, the portable one row by row)
+  for (int i = 0; i < 60; ++i) {
+    Polyline line;
+    line.width = 0.4f + 5 * u(rng);
+    line.color = {u(rng), u(rng), u(rng), 0.3f + 0.7f * u(rng)};
+    line.closed = true;
+    Vec2f p(u(rng) * 320 - 10, u(rng) * 220 - 10);
+    for (int k = 0; k < 6; ++k) {
+      line.points.push_back(p);
+      p += Vec2f((u(rng) - 0.5f) * (4 + 16 * u(rng)), (k % 2 ? -1 : 1) * (8 + 60 * u(rng)));
+    }
+    a.draw(line, fast);
+    b.draw(line, portable, true);
+  }
   // Along the last rows into the bottom-right corner: runs that end within a step of the end of
   // the pixels and of the coverage (the AVX-512 loops read ahead only where that lies before it)
   for (const float width : {1.0f, 2.5f, 6.0f}) {

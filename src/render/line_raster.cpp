@@ -410,8 +410,15 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image&
       std::max(0, static_cast<int>(std::floor(std::min(piece.a.x, piece.b.x) - reach)));
   const int box1 =
       std::min(width - 1, static_cast<int>(std::ceil(std::max(piece.a.x, piece.b.x) + reach)));
+  // So is a steep piece with rounded ends (one inside a polyline) whose box is at most 16
+  // columns wide, one vector: a pixel off a row's columns is more than reach + 0.5 from the
+  // piece's part in the row's band and at least reach from the rest, so it gets no ink from it
+  // (coverage 0 here, where a byte needs one of 0.002), and the bytes are the row search's, which
+  // the portable path keeps (the test comparing them holds)
+  const bool whole_box =
+      short_piece || (!portable && !piece.cap_start && !piece.cap_end && box1 - box0 < 16);
 #if defined(__x86_64__)
-  if (short_piece && box1 - box0 < 8 && box0 <= box1 && row0 <= row1 && !portable &&
+  if (whole_box && box1 - box0 < 8 && box0 <= box1 && row0 <= row1 && !portable &&
       cpu::HasAvx512()) {
     const RowOfPiece r{a.x, t.x, n.x, 0, 0, length, round_start, round_end, start_off, end_off, hw};
     CoverBoxAvx512(r, a.y, t.y, n.y, mask_.data(), width, row0, row1, box0, box1,
@@ -425,7 +432,7 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image&
     const float yc = y + 0.5f;
     // The columns of this row near the segment: its part within reach of the row, widened
     float x_lo, x_hi;
-    if (short_piece) {
+    if (whole_box) {
       x_lo = x_hi = 0;
     } else if (std::abs(dir.y) < 1e-6f) {
       x_lo = std::min(piece.a.x, piece.b.x), x_hi = std::max(piece.a.x, piece.b.x);
@@ -435,9 +442,9 @@ void LineRaster::cover(const Piece& piece, float hw, bool portable, const Image&
       const float xa = a.x + u0 * dir.x, xb = a.x + u1 * dir.x;
       x_lo = std::min(xa, xb), x_hi = std::max(xa, xb);
     }
-    const int col0 = short_piece ? box0 : std::max(0, static_cast<int>(std::floor(x_lo - reach)));
+    const int col0 = whole_box ? box0 : std::max(0, static_cast<int>(std::floor(x_lo - reach)));
     const int col1 =
-        short_piece ? box1 : std::min(width - 1, static_cast<int>(std::ceil(x_hi + reach)));
+        whole_box ? box1 : std::min(width - 1, static_cast<int>(std::ceil(x_hi + reach)));
     if (col0 > col1) continue;
     std::uint8_t* row = mask_.data() + std::size_t(y) * width;
     // The coverage rows a frame's width apart were each a wait on memory (no prefetcher follows
